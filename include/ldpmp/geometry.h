@@ -1,0 +1,202 @@
+/**
+ * @file geometry.h
+ * @brief Mesostructure generation: filler size distribution, particle
+ *        placement, surface nodes, Delaunay tetrahedralisation (Qhull) and
+ *        the LDPM tessellation (12 facets per tetrahedron).
+ *
+ * SI units throughout: lengths in m, areas in m^2, volumes in m^3, times
+ * (statistics) in s of wall clock.
+ *
+ * Pipeline (ldpmp_geometry_generate):
+ *  1. diameters are drawn from the filler size distribution (Fuller curve or
+ *     tabulated sieve curve, both truncated to [d_min, d_max], sampled by the
+ *     inverse CDF of the *number* distribution) until their volume reaches
+ *     volume_fraction * specimen volume;
+ *  2. they are placed large to small by random sequential addition, with a
+ *     gap of at least min_gap between particle surfaces and a clearance of
+ *     d_min/2 + min_gap between each particle surface and the specimen
+ *     surface (a spatial hash grid keeps this near O(N));
+ *  3. surface nodes (diameter d_min) are put on the vertices, edges and faces
+ *     of the specimen (and the notch) with spacing surface_spacing * d_min;
+ *  4. the Delaunay tetrahedralisation of all nodes is built with Qhull; flat
+ *     tetrahedra and, for the notched beam, tetrahedra inside the notch are
+ *     removed;
+ *  5. each tetrahedron gets its 12 facets (see mesh.h and docs/formulation.md
+ *     section "Mesostructure" for the construction of edge, face and tet
+ *     points) and each node its cell volume.
+ *
+ * Determinism: the same specimen, options and seed give identical bits.
+ * Errors: LDPMP_EINVAL (bad arguments; message names the field),
+ * LDPMP_ENOMEM, LDPMP_EFAILED (target fraction not reachable within the
+ * attempt budget and allow_shortfall == 0; message gives the achieved
+ * fraction), LDPMP_ENUMERIC (Qhull failure, degenerate geometry). The library
+ * never calls exit().
+ */
+#ifndef LDPMP_GEOMETRY_H
+#define LDPMP_GEOMETRY_H
+
+#include <stddef.h>
+#include <stdint.h>
+#include "ldpmp/core.h"
+#include "ldpmp/mesh.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** Maximum number of points of a tabulated sieve curve. */
+#define LDPMP_SIEVE_MAX 64
+
+/** Kind of filler size distribution. */
+typedef enum {
+  LDPMP_PSD_FULLER = 0, /**< passing fraction P(d) = (d/d_max)^n by volume */
+  LDPMP_PSD_SIEVE = 1   /**< tabulated cumulative passing fraction (volume) */
+} ldpmp_psd_kind;
+
+/** Particle (filler) options; plain struct, fill with
+ *  ldpmp_particles_options_defaults() and override. */
+typedef struct {
+  double d_min;            /**< smallest simulated diameter (m) */
+  double d_max;            /**< largest diameter (m) */
+  ldpmp_psd_kind psd;      /**< size distribution kind */
+  double fuller_exponent;  /**< Fuller exponent n (1), typically 0.5 */
+  size_t sieve_count;      /**< number of sieve points (>= 2 for SIEVE) */
+  double sieve_diameter[LDPMP_SIEVE_MAX]; /**< ascending diameters (m) */
+  double sieve_passing[LDPMP_SIEVE_MAX];  /**< cumulative passing fraction by
+                                               volume, non-decreasing, [0,1] */
+  double volume_fraction;  /**< target filler volume / specimen volume,
+                                in (0, 0.75) */
+  uint64_t seed;           /**< RNG seed */
+  double min_gap;          /**< minimum gap between particle surfaces (m);
+                                < 0 means 0.1 * d_min */
+  double surface_spacing;  /**< surface node spacing as a multiple of d_min
+                                (1); default 1 */
+  long max_attempts;       /**< random trials per particle before giving up */
+  int allow_shortfall;     /**< nonzero: when a particle cannot be placed,
+                                stop placing, warn and continue with the
+                                achieved fraction instead of failing */
+} ldpmp_particles_options;
+
+/** Defaults: d 1..4 mm, Fuller n = 0.5, fraction 0.4, seed 1, gap auto,
+ *  spacing 1, 20000 attempts, no shortfall. */
+void ldpmp_particles_options_defaults(ldpmp_particles_options *o);
+
+/** Counts, achieved fraction, quality figures and timings of a generation. */
+typedef struct {
+  size_t particle_target;     /**< particles drawn from the distribution */
+  size_t particle_count;      /**< particles placed */
+  size_t surface_node_count;  /**< surface nodes */
+  size_t tet_count;           /**< tetrahedra kept */
+  size_t facet_count;         /**< 12 * tet_count */
+  size_t flat_tets_removed;   /**< degenerate (flat) tetrahedra dropped */
+  size_t outside_tets_removed;/**< tetrahedra inside the notch dropped */
+  long placement_attempts;    /**< total random trials */
+  double specimen_volume;     /**< exact specimen volume (m^3) */
+  double mesh_volume;         /**< sum of tetrahedron volumes (m^3) */
+  double target_fraction;     /**< requested filler fraction (1) */
+  double achieved_fraction;   /**< placed particle volume / specimen volume */
+  double gap;                 /**< min_gap actually used (m) */
+  double facet_area_min, facet_area_max, facet_area_mean; /**< m^2 */
+  double edge_min;            /**< shortest tetrahedron edge (m) */
+  double edge_max;            /**< longest tetrahedron edge (m) */
+  double time_placement;      /**< wall time of diameters + placement (s) */
+  double time_surface;        /**< wall time of surface nodes (s) */
+  double time_delaunay;       /**< wall time of the Qhull call incl. tet
+                                   extraction and filtering (s) */
+  double time_tessellation;   /**< wall time of facets and cells (s) */
+} ldpmp_geometry_stats;
+
+/* ------------------------------------------------------------ specimens */
+
+/** Exact volume of the specimen (m^3). */
+double ldpmp_specimen_volume(const ldpmp_specimen *spec);
+/** Smallest overall dimension of the specimen (m): min(Lx,Ly,Lz) or
+ *  min(D,H). */
+double ldpmp_specimen_min_size(const ldpmp_specimen *spec);
+/** Nonzero if point x is inside the (closed) specimen domain. */
+int ldpmp_specimen_contains(const ldpmp_specimen *spec, const double x[3]);
+/** Distance from an inside point to the specimen surface (m), >= 0;
+ *  negative for points outside (then a lower bound of -distance). */
+double ldpmp_specimen_surface_distance(const ldpmp_specimen *spec,
+                                       const double x[3]);
+
+/**
+ * Check specimen and options for consistency (d_min < d_max, fraction in
+ * (0, 0.75), specimen larger than d_max (plus clearance), notch inside the
+ * beam, sieve table monotone, ...).
+ * @param[out] bad_key relative key of the offending value, e.g.
+ *             "particles.d_min" or "specimen.notch_depth" (may be NULL).
+ * @return LDPMP_SUCCESS or LDPMP_EINVAL with a message.
+ */
+int ldpmp_geometry_validate(const ldpmp_specimen *spec,
+                            const ldpmp_particles_options *opt,
+                            const char **bad_key);
+
+/* ------------------------------------------------- size distribution */
+
+/** Target cumulative passing fraction by volume of the distribution
+ *  truncated to [d_min, d_max]: 0 at d_min, 1 at d_max. */
+double ldpmp_psd_passing(const ldpmp_particles_options *opt, double d);
+/** Target cumulative fraction by *number* truncated to [d_min, d_max]. */
+double ldpmp_psd_number_cdf(const ldpmp_particles_options *opt, double d);
+
+/**
+ * Draw diameters (descending order) until their volume pi/6 sum d^3 reaches
+ * @p target_volume (the last one is kept only if it brings the total
+ * closer). *out is malloc'ed, free() it.
+ */
+int ldpmp_psd_sample(const ldpmp_particles_options *opt, double target_volume,
+                     ldpmp_rng *rng, double **out, size_t *count);
+
+/* ------------------------------------------------------------ stages */
+
+/**
+ * Random sequential addition of particles of the given diameters (in the
+ * given order, normally descending) into the specimen.
+ * @param[out] centres 3*placed (m), malloc'ed; @param[out] placed count.
+ * Fails with LDPMP_EFAILED unless opt->allow_shortfall.
+ */
+int ldpmp_geometry_place(const ldpmp_specimen *spec,
+                         const ldpmp_particles_options *opt,
+                         const double *diameters, size_t count, ldpmp_rng *rng,
+                         double **centres, size_t *placed,
+                         ldpmp_geometry_stats *stats);
+
+/** Surface nodes of the specimen (m), 3*count, malloc'ed. */
+int ldpmp_geometry_surface_nodes(const ldpmp_specimen *spec,
+                                 const ldpmp_particles_options *opt,
+                                 ldpmp_rng *rng, double **nodes,
+                                 size_t *count);
+
+/**
+ * Delaunay tetrahedralisation of @p count points (Qhull, reentrant API).
+ * Tetrahedra come out positively oriented; flat ones (|6V| below
+ * 1e-10 * l_max^3) are dropped and counted in *flat_removed (may be NULL).
+ * @param[out] tets 4*tet_count node indices, malloc'ed.
+ */
+int ldpmp_geometry_delaunay(const double *points, size_t count, size_t **tets,
+                            size_t *tet_count, size_t *flat_removed);
+
+/**
+ * Fill tet_volume, facet arrays, cell_volume and volume of a mesh whose
+ * nodes (node_x, node_radius) and tet_nodes are set (positive orientation).
+ * @return LDPMP_ENUMERIC naming the tet if a tet is degenerate.
+ */
+int ldpmp_geometry_tessellate(ldpmp_mesh *mesh);
+
+/**
+ * The whole pipeline. @p stats may be NULL.
+ * @param[out] out new mesh, free with ldpmp_mesh_destroy().
+ */
+int ldpmp_geometry_generate(const ldpmp_specimen *spec,
+                            const ldpmp_particles_options *opt,
+                            ldpmp_mesh **out, ldpmp_geometry_stats *stats);
+
+/** Write a human-readable summary of @p stats and @p mesh to @p f. */
+void ldpmp_geometry_print_summary(FILE *f, const ldpmp_mesh *mesh,
+                                  const ldpmp_geometry_stats *stats);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* LDPMP_GEOMETRY_H */
