@@ -1,0 +1,87 @@
+## ldpmp: one non-recursive Makefile. Each module appends to the variables
+## below from its own fragment src/<module>/local.mk:
+##   libldpmp_la_SOURCES, pkginclude_HEADERS, ldpmp_SOURCES (src/cli/cmd_*.c),
+##   check_PROGRAMS, TESTS (TAP: C programs, *.sh, *.py), EXTRA_DIST,
+##   dist_pkgdata_SCRIPTS (plot scripts), bench_programs (built by make bench),
+##   BENCH_PROGRAMS_RUN (programs run by make bench), BENCH_SCRIPTS_RUN (shell
+##   scripts run by make bench; NOT "BENCH_SCRIPTS": automake reads *_SCRIPTS
+##   as an install primary).
+ACLOCAL_AMFLAGS = -I m4
+
+AM_CPPFLAGS = -I$(top_srcdir)/include -I$(top_srcdir)/src -I$(top_builddir) \
+	$(LDPMP_DEPS_CFLAGS) \
+	-DLDPMP_SRCDIR='"$(abs_top_srcdir)"' -DLDPMP_PKGDATADIR='"$(pkgdatadir)"'
+AM_CFLAGS = $(LDPMP_WARN_CFLAGS) $(OPENMP_CFLAGS)
+AM_LDFLAGS = $(OPENMP_CFLAGS)
+
+lib_LTLIBRARIES = libldpmp.la
+libldpmp_la_SOURCES = \
+	src/core/error.c src/core/log.c src/core/progress.c src/core/vec3.c \
+	src/core/rng.c src/core/version.c \
+	src/io/input.c src/io/csv.c
+libldpmp_la_LIBADD = $(LDPMP_DEPS_LIBS)
+libldpmp_la_LDFLAGS = -version-info $(LDPMP_LT_VERSION)
+
+pkginclude_HEADERS = include/ldpmp/ldpmp.h include/ldpmp/core.h \
+	include/ldpmp/input.h include/ldpmp/mesh.h include/ldpmp/csv.h
+
+pkgconfigdir = $(libdir)/pkgconfig
+pkgconfig_DATA = ldpmp.pc
+
+bin_PROGRAMS = ldpmp
+ldpmp_SOURCES = src/cli/main.c src/cli/commands.h src/cli/plot.c src/cli/plot.h
+ldpmp_LDADD = libldpmp.la $(LDPMP_DEPS_LIBS)
+
+dist_pkgdata_SCRIPTS =
+dist_pkgdata_DATA =
+check_PROGRAMS =
+TESTS =
+EXTRA_DIST = README.md .clang-format scripts/install-deps scripts/quickstart-run \
+	scripts/quickstart-test .ci/run tests/tap.h tests/run-python.sh \
+	tests/fuzz/corpus docs vtk_out/.gitignore
+CLEANFILES =
+DISTCLEANFILES =
+bench_programs =
+BENCH_PROGRAMS_RUN =
+BENCH_SCRIPTS_RUN =
+
+## ---------------------------------------------------------------- tests (TAP)
+LOG_DRIVER = env AM_TAP_AWK='$(AWK)' $(SHELL) $(top_srcdir)/build-aux/tap-driver.sh
+TEST_EXTENSIONS = .sh .py
+SH_LOG_DRIVER = $(LOG_DRIVER)
+SH_LOG_COMPILER = $(SHELL)
+PY_LOG_DRIVER = $(LOG_DRIVER)
+PY_LOG_COMPILER = $(SHELL) $(top_srcdir)/tests/run-python.sh
+AM_TESTS_ENVIRONMENT = \
+	LDPMP='$(abs_top_builddir)/ldpmp'; export LDPMP; \
+	PYTHON_VTK='$(PYTHON_VTK)'; export PYTHON_VTK; \
+	top_srcdir='$(abs_top_srcdir)'; export top_srcdir; \
+	top_builddir='$(abs_top_builddir)'; export top_builddir; \
+	LDPMP_SCRIPTDIR='$(abs_top_srcdir)/scripts'; export LDPMP_SCRIPTDIR;
+
+check_PROGRAMS += tests/test_core tests/test_input tests/test_fuzz_replay
+tests_test_core_SOURCES = tests/test_core.c
+tests_test_core_LDADD = libldpmp.la $(LDPMP_DEPS_LIBS)
+tests_test_input_SOURCES = tests/test_input.c
+tests_test_input_LDADD = libldpmp.la $(LDPMP_DEPS_LIBS)
+tests_test_fuzz_replay_SOURCES = tests/fuzz/replay.c tests/fuzz/fuzz_input.c
+tests_test_fuzz_replay_LDADD = libldpmp.la $(LDPMP_DEPS_LIBS)
+TESTS += tests/test_core tests/test_input tests/test_fuzz_replay tests/test_cli.sh
+EXTRA_DIST += tests/test_cli.sh tests/data
+
+include $(srcdir)/src/material/local.mk
+include $(srcdir)/src/geometry/local.mk
+include $(srcdir)/src/lattice/local.mk
+include $(srcdir)/verification/local.mk
+
+## ---------------------------------------------------------------- benchmarks
+EXTRA_PROGRAMS = $(bench_programs)
+CLEANFILES += $(bench_programs)
+
+bench: ldpmp $(bench_programs)
+	@set -e; for p in $(BENCH_PROGRAMS_RUN); do \
+	  echo "== $$p"; LDPMP='$(abs_top_builddir)/ldpmp' ./$$p; done; \
+	for s in $(BENCH_SCRIPTS_RUN); do echo "== $$s"; \
+	  LDPMP='$(abs_top_builddir)/ldpmp' PYTHON_VTK='$(PYTHON_VTK)' $(SHELL) $(srcdir)/$$s; done
+
+.PHONY: bench

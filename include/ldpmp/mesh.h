@@ -1,0 +1,83 @@
+/**
+ * @file mesh.h
+ * @brief The LDPM mesostructure handed from geometry to the lattice.
+ *
+ * Structure-of-arrays form; all coordinates in m, areas in m^2, volumes in
+ * m^3. Produced by the geometry module (ldpmp_geometry_generate, see
+ * geometry.h), owned by the caller, freed with ldpmp_mesh_destroy().
+ *
+ * Topology: nodes are particle centres and surface nodes. Each Delaunay
+ * tetrahedron e carries 12 facets (2 per edge), stored contiguously:
+ * facets 12e .. 12e+11 belong to tet e. Facet k connects nodes
+ * facet_nodes[2k] = i and facet_nodes[2k+1] = j; its normal n points from
+ * x_i to x_j (Eq. 3), (n, m, l) is a right-handed orthonormal frame,
+ * facet_length[k] = l_ij, facet_proj_area[k] = Gamma_k (signed area of the
+ * facet triangle projected on the plane normal to n), so that for every
+ * tetrahedron sum_k Gamma_k l_k = 3 Omega_e.
+ */
+#ifndef LDPMP_MESH_H
+#define LDPMP_MESH_H
+
+#include <stddef.h>
+#include "ldpmp/core.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** Node kinds. */
+enum { LDPMP_NODE_PARTICLE = 0, LDPMP_NODE_SURFACE = 1 };
+
+/** Specimen shapes. */
+typedef enum {
+  LDPMP_SPECIMEN_BOX = 0,      /**< prism [0,Lx]x[0,Ly]x[0,Lz] */
+  LDPMP_SPECIMEN_CYLINDER = 1, /**< axis z, base centre at (R,R,0), height H */
+  LDPMP_SPECIMEN_NOTCHED = 2   /**< box with a notch at x = Lx/2 from y = 0 */
+} ldpmp_specimen_shape;
+
+/** Specimen description (SI units). */
+typedef struct {
+  ldpmp_specimen_shape shape;
+  double size[3];      /**< box/notched: Lx, Ly, Lz; cylinder: D, D, H (m) */
+  double notch_width;  /**< notched: notch width along x (m) */
+  double notch_depth;  /**< notched: notch depth along y from y=0 (m) */
+} ldpmp_specimen;
+
+typedef struct {
+  ldpmp_specimen specimen;
+
+  size_t node_count;
+  double *node_x;        /**< 3*node_count positions (m) */
+  double *node_radius;   /**< particle radius (m); surface nodes: half their
+                              assigned diameter */
+  unsigned char *node_kind; /**< LDPMP_NODE_PARTICLE or LDPMP_NODE_SURFACE */
+  double *cell_volume;   /**< node_count: volume of the cell of each node (m^3) */
+
+  size_t tet_count;
+  size_t *tet_nodes;     /**< 4*tet_count node indices, positive orientation */
+  double *tet_volume;    /**< tet_count initial volumes Omega_e0 (m^3) */
+
+  size_t facet_count;    /**< 12*tet_count */
+  size_t *facet_nodes;   /**< 2*facet_count: i, j */
+  double *facet_centroid;  /**< 3*facet_count (m) */
+  double *facet_vertices;  /**< 9*facet_count: triangle corners (m) */
+  double *facet_area;      /**< facet_count: true triangle area (m^2) */
+  double *facet_proj_area; /**< facet_count: Gamma (m^2), signed */
+  double *facet_n;         /**< 3*facet_count unit normal along edge i->j */
+  double *facet_m;         /**< 3*facet_count */
+  double *facet_l;         /**< 3*facet_count */
+  double *facet_length;    /**< facet_count: l_ij (m) */
+
+  double volume;           /**< sum of tet volumes (m^3) */
+} ldpmp_mesh;
+
+/** Allocate all arrays for the given counts (facet_count = 12*tet_count);
+ *  contents zeroed. */
+int ldpmp_mesh_alloc(size_t node_count, size_t tet_count, ldpmp_mesh **out);
+/** Free the mesh and all its arrays; NULL-safe; sets *mesh to NULL. */
+void ldpmp_mesh_destroy(ldpmp_mesh **mesh);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* LDPMP_MESH_H */

@@ -1,0 +1,1 @@
+## src/geometry: build fragment (owned by the module)

@@ -1,0 +1,1 @@
+## src/lattice: build fragment (owned by the module)
