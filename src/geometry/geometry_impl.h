@@ -1,0 +1,19 @@
+/* ldpmp geometry: private helpers shared by the module's files. */
+#ifndef LDPMP_GEOMETRY_IMPL_H
+#define LDPMP_GEOMETRY_IMPL_H
+
+#include "ldpmp/geometry.h"
+
+#define LDPMP_GEOM_PI 3.14159265358979323846
+
+/** Clearance between a particle surface and the specimen surface (m). */
+double ldpmp_geometry_clearance(const ldpmp_particles_options *opt);
+/** The gap actually used: opt->min_gap, or 0.1 d_min when negative (m). */
+double ldpmp_geometry_gap(const ldpmp_particles_options *opt);
+/** Bounding box of the specimen: lo[3], hi[3] (m). */
+void ldpmp_specimen_bbox(const ldpmp_specimen *spec, double lo[3],
+                         double hi[3]);
+/** Monotonic wall clock (s). */
+double ldpmp_geometry_now(void);
+
+#endif

@@ -1,0 +1,497 @@
+/* ldpmp geometry: specimen shapes (box, cylinder, notched prism), option
+ * defaults and validation, and surface nodes. Units: m. */
+#define _POSIX_C_SOURCE 200809L
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "geometry_impl.h"
+
+double ldpmp_geometry_now(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+void ldpmp_particles_options_defaults(ldpmp_particles_options *o) {
+  memset(o, 0, sizeof *o);
+  o->d_min = 1e-3;
+  o->d_max = 4e-3;
+  o->psd = LDPMP_PSD_FULLER;
+  o->fuller_exponent = 0.5;
+  o->sieve_count = 0;
+  o->volume_fraction = 0.4;
+  o->seed = 1;
+  o->min_gap = -1.0;
+  o->surface_spacing = 1.0;
+  o->max_attempts = 20000;
+  o->allow_shortfall = 0;
+}
+
+double ldpmp_geometry_gap(const ldpmp_particles_options *o) {
+  return o->min_gap < 0 ? 0.1 * o->d_min : o->min_gap;
+}
+
+double ldpmp_geometry_clearance(const ldpmp_particles_options *o) {
+  return 0.5 * o->d_min + ldpmp_geometry_gap(o);
+}
+
+/* notch slot [x1, x2] x [0, a] (all z) */
+static void notch_slot(const ldpmp_specimen *s, double *x1, double *x2,
+                       double *a) {
+  *x1 = 0.5 * s->size[0] - 0.5 * s->notch_width;
+  *x2 = 0.5 * s->size[0] + 0.5 * s->notch_width;
+  *a = s->notch_depth;
+}
+
+void ldpmp_specimen_bbox(const ldpmp_specimen *s, double lo[3],
+                         double hi[3]) {
+  lo[0] = lo[1] = lo[2] = 0.0;
+  if (s->shape == LDPMP_SPECIMEN_CYLINDER) {
+    hi[0] = hi[1] = s->size[0];
+    hi[2] = s->size[2];
+  } else {
+    hi[0] = s->size[0];
+    hi[1] = s->size[1];
+    hi[2] = s->size[2];
+  }
+}
+
+double ldpmp_specimen_volume(const ldpmp_specimen *s) {
+  switch (s->shape) {
+  case LDPMP_SPECIMEN_CYLINDER:
+    return LDPMP_GEOM_PI * 0.25 * s->size[0] * s->size[0] * s->size[2];
+  case LDPMP_SPECIMEN_NOTCHED:
+    return s->size[0] * s->size[1] * s->size[2] -
+           s->notch_width * s->notch_depth * s->size[2];
+  case LDPMP_SPECIMEN_BOX:
+  default:
+    return s->size[0] * s->size[1] * s->size[2];
+  }
+}
+
+double ldpmp_specimen_min_size(const ldpmp_specimen *s) {
+  if (s->shape == LDPMP_SPECIMEN_CYLINDER) {
+    return fmin(s->size[0], s->size[2]);
+  }
+  return fmin(s->size[0], fmin(s->size[1], s->size[2]));
+}
+
+double ldpmp_specimen_surface_distance(const ldpmp_specimen *s,
+                                       const double x[3]) {
+  if (s->shape == LDPMP_SPECIMEN_CYLINDER) {
+    double R = 0.5 * s->size[0];
+    double rho = hypot(x[0] - R, x[1] - R);
+    return fmin(R - rho, fmin(x[2], s->size[2] - x[2]));
+  }
+  double d = fmin(fmin(x[0], s->size[0] - x[0]),
+                  fmin(fmin(x[1], s->size[1] - x[1]),
+                       fmin(x[2], s->size[2] - x[2])));
+  if (s->shape == LDPMP_SPECIMEN_NOTCHED) {
+    double x1, x2, a;
+    notch_slot(s, &x1, &x2, &a);
+    if (x[0] > x1 && x[0] < x2 && x[1] < a) {
+      /* inside the slot: outside the specimen */
+      double out = fmin(fmin(x[0] - x1, x2 - x[0]), a - x[1]);
+      return -out;
+    }
+    double dx = fmax(fmax(x1 - x[0], x[0] - x2), 0.0);
+    double dy = fmax(x[1] - a, 0.0);
+    d = fmin(d, hypot(dx, dy));
+  }
+  return d;
+}
+
+int ldpmp_specimen_contains(const ldpmp_specimen *s, const double x[3]) {
+  return ldpmp_specimen_surface_distance(s, x) >= 0.0;
+}
+
+static int bad(const char **bad_key, const char *key) {
+  if (bad_key) {
+    *bad_key = key;
+  }
+  return LDPMP_EINVAL;
+}
+
+int ldpmp_geometry_validate(const ldpmp_specimen *s,
+                            const ldpmp_particles_options *o,
+                            const char **bad_key) {
+  if (bad_key) {
+    *bad_key = NULL;
+  }
+  if (!s || !o) {
+    return LDPMP_ERROR(LDPMP_EINVAL, "geometry: NULL specimen or options");
+  }
+  /* particles */
+  if (!(o->d_min > 0) || !isfinite(o->d_min)) {
+    LDPMP_ERROR(LDPMP_EINVAL, "d_min must be > 0 (got %g m)", o->d_min);
+    return bad(bad_key, "particles.d_min");
+  }
+  if (!(o->d_max > o->d_min) || !isfinite(o->d_max)) {
+    LDPMP_ERROR(LDPMP_EINVAL,
+                "d_min (%g m) must be smaller than d_max (%g m)", o->d_min,
+                o->d_max);
+    return bad(bad_key, "particles.d_min");
+  }
+  if (!(o->volume_fraction > 0 && o->volume_fraction < 0.75)) {
+    LDPMP_ERROR(LDPMP_EINVAL,
+                "volume fraction must be in (0, 0.75) (got %g); random "
+                "sequential addition cannot pack denser",
+                o->volume_fraction);
+    return bad(bad_key, "particles.volume_fraction");
+  }
+  if (o->psd == LDPMP_PSD_FULLER) {
+    if (!(o->fuller_exponent > 0 && o->fuller_exponent < 3)) {
+      LDPMP_ERROR(LDPMP_EINVAL, "Fuller exponent must be in (0, 3) (got %g)",
+                  o->fuller_exponent);
+      return bad(bad_key, "particles.fuller_exponent");
+    }
+  } else if (o->psd == LDPMP_PSD_SIEVE) {
+    if (o->sieve_count < 2 || o->sieve_count > LDPMP_SIEVE_MAX) {
+      LDPMP_ERROR(LDPMP_EINVAL, "sieve curve needs 2..%d points (got %zu)",
+                  LDPMP_SIEVE_MAX, o->sieve_count);
+      return bad(bad_key, "particles.sieve.diameter");
+    }
+    for (size_t k = 0; k < o->sieve_count; k++) {
+      if (!(o->sieve_diameter[k] > 0) ||
+          (k > 0 && !(o->sieve_diameter[k] > o->sieve_diameter[k - 1]))) {
+        LDPMP_ERROR(LDPMP_EINVAL,
+                    "sieve diameters must be positive and strictly "
+                    "ascending (point %zu: %g m)",
+                    k, o->sieve_diameter[k]);
+        return bad(bad_key, "particles.sieve.diameter");
+      }
+      if (!(o->sieve_passing[k] >= 0 && o->sieve_passing[k] <= 1) ||
+          (k > 0 && o->sieve_passing[k] < o->sieve_passing[k - 1])) {
+        LDPMP_ERROR(LDPMP_EINVAL,
+                    "sieve passing fractions must be in [0, 1] and "
+                    "non-decreasing (point %zu: %g)",
+                    k, o->sieve_passing[k]);
+        return bad(bad_key, "particles.sieve.passing");
+      }
+    }
+    if (o->sieve_diameter[0] >= o->d_max ||
+        o->sieve_diameter[o->sieve_count - 1] <= o->d_min) {
+      LDPMP_ERROR(LDPMP_EINVAL,
+                  "the sieve curve must overlap [d_min, d_max] = [%g, %g] m",
+                  o->d_min, o->d_max);
+      return bad(bad_key, "particles.sieve.diameter");
+    }
+    {
+      /* passing must increase between d_min and d_max */
+      double f0 = 0, f1 = 0;
+      /* interpolate directly */
+      for (int e = 0; e < 2; e++) {
+        double d = e ? o->d_max : o->d_min, f;
+        size_t n = o->sieve_count;
+        if (d <= o->sieve_diameter[0]) {
+          f = o->sieve_passing[0];
+        } else if (d >= o->sieve_diameter[n - 1]) {
+          f = o->sieve_passing[n - 1];
+        } else {
+          size_t k = 0;
+          while (d > o->sieve_diameter[k + 1]) {
+            k++;
+          }
+          double u = (d - o->sieve_diameter[k]) /
+                     (o->sieve_diameter[k + 1] - o->sieve_diameter[k]);
+          f = o->sieve_passing[k] +
+              u * (o->sieve_passing[k + 1] - o->sieve_passing[k]);
+        }
+        if (e) {
+          f1 = f;
+        } else {
+          f0 = f;
+        }
+      }
+      if (!(f1 > f0)) {
+        LDPMP_ERROR(LDPMP_EINVAL,
+                    "the sieve curve has no material between d_min and "
+                    "d_max (passing %g at d_min, %g at d_max)",
+                    f0, f1);
+        return bad(bad_key, "particles.sieve.passing");
+      }
+    }
+  } else {
+    LDPMP_ERROR(LDPMP_EINVAL, "unknown size distribution kind %d",
+                (int)o->psd);
+    return bad(bad_key, "particles.distribution");
+  }
+  if (!(o->surface_spacing > 0) || !isfinite(o->surface_spacing)) {
+    LDPMP_ERROR(LDPMP_EINVAL, "surface spacing must be > 0 (got %g)",
+                o->surface_spacing);
+    return bad(bad_key, "particles.surface_spacing");
+  }
+  if (o->max_attempts < 1) {
+    LDPMP_ERROR(LDPMP_EINVAL, "max_attempts must be >= 1 (got %ld)",
+                o->max_attempts);
+    return bad(bad_key, "particles.max_attempts");
+  }
+  if (!isfinite(o->min_gap)) {
+    LDPMP_ERROR(LDPMP_EINVAL, "min_gap must be finite");
+    return bad(bad_key, "particles.min_gap");
+  }
+  /* specimen */
+  for (int k = 0; k < 3; k++) {
+    if (!(s->size[k] > 0) || !isfinite(s->size[k])) {
+      LDPMP_ERROR(LDPMP_EINVAL, "specimen dimensions must be > 0 (got %g m)",
+                  s->size[k]);
+      return bad(bad_key, "specimen.size");
+    }
+  }
+  double need = o->d_max + 2.0 * ldpmp_geometry_clearance(o);
+  if (!(ldpmp_specimen_min_size(s) > need)) {
+    LDPMP_ERROR(LDPMP_EINVAL,
+                "specimen (smallest dimension %g m) must be larger than "
+                "d_max + 2 * clearance = %g m",
+                ldpmp_specimen_min_size(s), need);
+    return bad(bad_key, "specimen.size");
+  }
+  if (s->shape == LDPMP_SPECIMEN_NOTCHED) {
+    if (!(s->notch_width > 0) || !(s->notch_width < s->size[0] - 2.0 * need)) {
+      LDPMP_ERROR(LDPMP_EINVAL,
+                  "notch width must be in (0, %g) m (the beam length minus "
+                  "room for a largest particle each side); got %g m",
+                  s->size[0] - 2.0 * need, s->notch_width);
+      return bad(bad_key, "specimen.notch_width");
+    }
+    if (!(s->notch_depth > 0) || !(s->notch_depth < s->size[1] - need)) {
+      LDPMP_ERROR(LDPMP_EINVAL,
+                  "notch depth must be in (0, %g) m (the beam depth %g m "
+                  "minus room for a largest particle); got %g m",
+                  s->size[1] - need, s->size[1], s->notch_depth);
+      return bad(bad_key, "specimen.notch_depth");
+    }
+  } else if (s->shape != LDPMP_SPECIMEN_BOX &&
+             s->shape != LDPMP_SPECIMEN_CYLINDER) {
+    LDPMP_ERROR(LDPMP_EINVAL, "unknown specimen shape %d", (int)s->shape);
+    return bad(bad_key, "specimen.shape");
+  }
+  return LDPMP_SUCCESS;
+}
+
+/* ------------------------------------------------------------ surface nodes */
+
+typedef struct {
+  double *x;
+  size_t n, cap;
+} point_list;
+
+static int push(point_list *p, double a, double b, double c) {
+  if (p->n == p->cap) {
+    size_t nc = p->cap ? 2 * p->cap : 1024;
+    double *nx = realloc(p->x, 3 * nc * sizeof *nx);
+    if (!nx) {
+      return LDPMP_ERROR(LDPMP_ENOMEM, "surface nodes: out of memory");
+    }
+    p->x = nx;
+    p->cap = nc;
+  }
+  p->x[3 * p->n] = a;
+  p->x[3 * p->n + 1] = b;
+  p->x[3 * p->n + 2] = c;
+  p->n++;
+  return LDPMP_SUCCESS;
+}
+
+/* interior points of segment p0-p1, spacing about s */
+static int edge_nodes(point_list *p, const double p0[3], const double p1[3],
+                      double s) {
+  double d[3];
+  ldpmp_vec3_sub(p1, p0, d);
+  double L = ldpmp_vec3_norm(d);
+  size_t n = (size_t)ceil(L / s - 1e-9);
+  for (size_t k = 1; k < n; k++) {
+    double t = (double)k / (double)n;
+    LDPMP_CHECK(push(p, p0[0] + t * d[0], p0[1] + t * d[1], p0[2] + t * d[2]));
+  }
+  return LDPMP_SUCCESS;
+}
+
+/* planar face: origin o, axes u (length U) and v (length V), optional hole
+ * [h0u,h1u] x [h0v,h1v] (in face coordinates) whose border lies on edges that
+ * are meshed separately. Interior jittered grid; points keep >= 0.5 s from
+ * the hole. */
+static int face_nodes(point_list *p, ldpmp_rng *rng, const double o[3],
+                      const double u[3], double U, const double v[3], double V,
+                      int has_hole, const double hole[4], double s) {
+  size_t nu = (size_t)ceil(U / s - 1e-9), nv = (size_t)ceil(V / s - 1e-9);
+  if (nu < 1) {
+    nu = 1;
+  }
+  if (nv < 1) {
+    nv = 1;
+  }
+  double hu = U / (double)nu, hv = V / (double)nv;
+  for (size_t j = 1; j < nv; j++) {
+    for (size_t i = 1; i < nu; i++) {
+      double a = (double)i * hu + 0.5 * hu * (ldpmp_rng_uniform(rng) - 0.5);
+      double b = (double)j * hv + 0.5 * hv * (ldpmp_rng_uniform(rng) - 0.5);
+      if (has_hole) {
+        double dx = fmax(fmax(hole[0] - a, a - hole[1]), 0.0);
+        double dy = fmax(fmax(hole[2] - b, b - hole[3]), 0.0);
+        if (hypot(dx, dy) < 0.5 * s) {
+          continue;
+        }
+      }
+      LDPMP_CHECK(push(p, o[0] + a * u[0] + b * v[0], o[1] + a * u[1] + b * v[1],
+                       o[2] + a * u[2] + b * v[2]));
+    }
+  }
+  return LDPMP_SUCCESS;
+}
+
+static int box_surface(const ldpmp_specimen *sp, double s, ldpmp_rng *rng,
+                       point_list *p) {
+  const double Lx = sp->size[0], Ly = sp->size[1], Lz = sp->size[2];
+  const int notched = sp->shape == LDPMP_SPECIMEN_NOTCHED;
+  double x1 = 0, x2 = 0, a = 0;
+  if (notched) {
+    notch_slot(sp, &x1, &x2, &a);
+  }
+  /* vertices */
+  for (int k = 0; k < 8; k++) {
+    LDPMP_CHECK(push(p, (k & 1) ? Lx : 0, (k & 2) ? Ly : 0, (k & 4) ? Lz : 0));
+  }
+  if (notched) {
+    for (int zc = 0; zc < 2; zc++) {
+      double z = zc ? Lz : 0;
+      LDPMP_CHECK(push(p, x1, 0, z));
+      LDPMP_CHECK(push(p, x1, a, z));
+      LDPMP_CHECK(push(p, x2, a, z));
+      LDPMP_CHECK(push(p, x2, 0, z));
+    }
+  }
+  /* edges */
+  for (int c = 0; c < 4; c++) {
+    double y = (c & 1) ? Ly : 0, z = (c & 2) ? Lz : 0;
+    double a0[3] = {0, y, z}, a1[3] = {Lx, y, z};
+    if (notched && y == 0) {
+      double m0[3] = {x1, 0, z}, m1[3] = {x2, 0, z};
+      LDPMP_CHECK(edge_nodes(p, a0, m0, s));
+      LDPMP_CHECK(edge_nodes(p, m1, a1, s));
+    } else {
+      LDPMP_CHECK(edge_nodes(p, a0, a1, s));
+    }
+    double x = (c & 1) ? Lx : 0;
+    double b0[3] = {x, 0, z}, b1[3] = {x, Ly, z};
+    LDPMP_CHECK(edge_nodes(p, b0, b1, s));
+    double yy = (c & 2) ? Ly : 0;
+    double c0[3] = {x, yy, 0}, c1[3] = {x, yy, Lz};
+    LDPMP_CHECK(edge_nodes(p, c0, c1, s));
+  }
+  if (notched) {
+    for (int zc = 0; zc < 2; zc++) {
+      double z = zc ? Lz : 0;
+      double q0[3] = {x1, 0, z}, q1[3] = {x1, a, z}, q2[3] = {x2, a, z},
+             q3[3] = {x2, 0, z};
+      LDPMP_CHECK(edge_nodes(p, q0, q1, s));
+      LDPMP_CHECK(edge_nodes(p, q1, q2, s));
+      LDPMP_CHECK(edge_nodes(p, q2, q3, s));
+    }
+    const double xs[4] = {x1, x1, x2, x2}, ys[4] = {0, a, a, 0};
+    for (int k = 0; k < 4; k++) {
+      double z0[3] = {xs[k], ys[k], 0}, z1[3] = {xs[k], ys[k], Lz};
+      LDPMP_CHECK(edge_nodes(p, z0, z1, s));
+    }
+  }
+  /* faces */
+  const double ex[3] = {1, 0, 0}, ey[3] = {0, 1, 0}, ez[3] = {0, 0, 1};
+  const double o0[3] = {0, 0, 0};
+  double hole_y0[4] = {x1, x2, -1.0, Lz + 1.0};
+  double hole_z[4] = {x1, x2, -1.0, a};
+  /* x = 0 and x = Lx: (y, z) */
+  LDPMP_CHECK(face_nodes(p, rng, o0, ey, Ly, ez, Lz, 0, NULL, s));
+  {
+    double o[3] = {Lx, 0, 0};
+    LDPMP_CHECK(face_nodes(p, rng, o, ey, Ly, ez, Lz, 0, NULL, s));
+  }
+  /* y = 0 and y = Ly: (x, z) */
+  LDPMP_CHECK(face_nodes(p, rng, o0, ex, Lx, ez, Lz, notched, hole_y0, s));
+  {
+    double o[3] = {0, Ly, 0};
+    LDPMP_CHECK(face_nodes(p, rng, o, ex, Lx, ez, Lz, 0, NULL, s));
+  }
+  /* z = 0 and z = Lz: (x, y) */
+  LDPMP_CHECK(face_nodes(p, rng, o0, ex, Lx, ey, Ly, notched, hole_z, s));
+  {
+    double o[3] = {0, 0, Lz};
+    LDPMP_CHECK(face_nodes(p, rng, o, ex, Lx, ey, Ly, notched, hole_z, s));
+  }
+  if (notched) {
+    double w = x2 - x1;
+    double oa[3] = {x1, 0, 0}, ob[3] = {x2, 0, 0}, oc[3] = {x1, a, 0};
+    LDPMP_CHECK(face_nodes(p, rng, oa, ey, a, ez, Lz, 0, NULL, s));
+    LDPMP_CHECK(face_nodes(p, rng, ob, ey, a, ez, Lz, 0, NULL, s));
+    LDPMP_CHECK(face_nodes(p, rng, oc, ex, w, ez, Lz, 0, NULL, s));
+  }
+  return LDPMP_SUCCESS;
+}
+
+static int cylinder_surface(const ldpmp_specimen *sp, double s,
+                            ldpmp_rng *rng, point_list *p) {
+  const double R = 0.5 * sp->size[0], H = sp->size[2];
+  size_t nt = (size_t)ceil(2.0 * LDPMP_GEOM_PI * R / s);
+  if (nt < 8) {
+    nt = 8;
+  }
+  size_t nz = (size_t)ceil(H / s - 1e-9);
+  if (nz < 1) {
+    nz = 1;
+  }
+  double dth = 2.0 * LDPMP_GEOM_PI / (double)nt, hz = H / (double)nz;
+  /* the two rim circles */
+  for (int e = 0; e < 2; e++) {
+    for (size_t k = 0; k < nt; k++) {
+      double th = (double)k * dth;
+      LDPMP_CHECK(push(p, R + R * cos(th), R + R * sin(th), e ? H : 0.0));
+    }
+  }
+  /* lateral rings, staggered and jittered */
+  for (size_t j = 1; j < nz; j++) {
+    for (size_t k = 0; k < nt; k++) {
+      double th = ((double)k + 0.5 * (double)(j % 2) +
+                   0.5 * (ldpmp_rng_uniform(rng) - 0.5)) *
+                  dth;
+      double z = (double)j * hz + 0.5 * hz * (ldpmp_rng_uniform(rng) - 0.5);
+      LDPMP_CHECK(push(p, R + R * cos(th), R + R * sin(th), z));
+    }
+  }
+  /* discs: jittered grid strictly inside the rim */
+  size_t ng = (size_t)ceil(2.0 * R / s - 1e-9);
+  double h = 2.0 * R / (double)ng;
+  for (int e = 0; e < 2; e++) {
+    for (size_t j = 1; j < ng; j++) {
+      for (size_t i = 1; i < ng; i++) {
+        double a = -R + (double)i * h + 0.5 * h * (ldpmp_rng_uniform(rng) - 0.5);
+        double b = -R + (double)j * h + 0.5 * h * (ldpmp_rng_uniform(rng) - 0.5);
+        if (hypot(a, b) > R - 0.5 * s) {
+          continue;
+        }
+        LDPMP_CHECK(push(p, R + a, R + b, e ? H : 0.0));
+      }
+    }
+  }
+  return LDPMP_SUCCESS;
+}
+
+int ldpmp_geometry_surface_nodes(const ldpmp_specimen *sp,
+                                 const ldpmp_particles_options *o,
+                                 ldpmp_rng *rng, double **nodes,
+                                 size_t *count) {
+  *nodes = NULL;
+  *count = 0;
+  point_list p = {NULL, 0, 0};
+  double s = o->surface_spacing * o->d_min;
+  int rc = (sp->shape == LDPMP_SPECIMEN_CYLINDER)
+               ? cylinder_surface(sp, s, rng, &p)
+               : box_surface(sp, s, rng, &p);
+  if (rc != LDPMP_SUCCESS) {
+    free(p.x);
+    return rc;
+  }
+  *nodes = p.x;
+  *count = p.n;
+  return LDPMP_SUCCESS;
+}
