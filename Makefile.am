@@ -38,7 +38,7 @@ check_PROGRAMS =
 TESTS =
 EXTRA_DIST = README.md .clang-format scripts/install-deps scripts/quickstart-run \
 	scripts/quickstart-test .ci/run tests/tap.h tests/run-python.sh \
-	tests/fuzz/corpus docs vtk_out/.gitignore
+	tests/fuzz/corpus tests/fuzz/lsan.supp docs vtk_out/.gitignore
 CLEANFILES =
 DISTCLEANFILES =
 bench_programs =
@@ -67,7 +67,7 @@ tests_test_input_LDADD = libldpmp.la $(LDPMP_DEPS_LIBS)
 tests_test_fuzz_replay_SOURCES = tests/fuzz/replay.c tests/fuzz/fuzz_input.c
 tests_test_fuzz_replay_LDADD = libldpmp.la $(LDPMP_DEPS_LIBS)
 TESTS += tests/test_core tests/test_input tests/test_fuzz_replay tests/test_cli.sh
-EXTRA_DIST += tests/test_cli.sh tests/data
+EXTRA_DIST += tests/test_cli.sh
 
 include $(srcdir)/src/material/local.mk
 include $(srcdir)/src/geometry/local.mk
