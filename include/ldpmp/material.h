@@ -203,6 +203,25 @@ int ldpmp_facet_advance(ldpmp_facet_integrator *w, double length,
                         ldpmp_facet_state *new_state, double sigma[4],
                         double tangent[16], ldpmp_facet_stats *stats);
 
+/**
+ * Mixed strain/stress control of one facet step (for drivers and tests):
+ * components a with stress_controlled[a] != 0 have their strain eps_new[a]
+ * solved by Newton (with the tangent of ldpmp_facet_advance) so that the
+ * stress measure S_a equals target[a], where S_0 = sigma_V,
+ * S_1 = sigma_N = sigma_V + sigma_ND, S_2 = sigma_M, S_3 = sigma_L (Pa).
+ * On entry eps_new holds the prescribed strains and the initial guess of
+ * the controlled ones; on exit the solution. *iterations (may be NULL)
+ * receives the Newton iterations. Returns LDPMP_ECONVERGE if Newton fails
+ * (e.g. a stress target above the strength), or an advance error.
+ */
+int ldpmp_facet_advance_mixed(ldpmp_facet_integrator *w, double length,
+                              const double eps_old[4], double eps_new[4],
+                              const int stress_controlled[4],
+                              const double target[4], double dt,
+                              const ldpmp_facet_state *old,
+                              ldpmp_facet_state *new_state, double sigma[4],
+                              ldpmp_facet_stats *stats, int *iterations);
+
 /** w_max^eq (m). */
 double ldpmp_facet_crack_opening(const ldpmp_facet_state *s);
 /** Damage 0..1. */

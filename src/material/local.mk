@@ -1,2 +1,10 @@
 ## src/material: build fragment (owned by the module)
 pkginclude_HEADERS += include/ldpmp/material.h
+libldpmp_la_SOURCES += src/material/material.c src/material/facet.c \
+	src/material/facet_mixed.c src/material/facet_cvode.c \
+	src/material/facet_impl.h
+
+check_PROGRAMS += tests/test_material_visco
+tests_test_material_visco_SOURCES = tests/test_material_visco.c tests/material_util.h
+tests_test_material_visco_LDADD = libldpmp.la $(LDPMP_DEPS_LIBS)
+TESTS += tests/test_material_visco

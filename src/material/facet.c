@@ -1,0 +1,561 @@
+/* The LDPM-P facet law: model functions shared by both integrators, the
+ * explicit exponential scheme of Eqs. 13-17, and the return to the
+ * boundaries (Eqs. 25-37). SI units. See docs/formulation.md "Facet law". */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "material/facet_impl.h"
+
+void ldpmp_integrator_options_defaults(ldpmp_integrator_options *o) {
+  o->rtol = 1e-6;
+  o->atol = 1e-3;
+  o->max_steps = 5000;
+}
+
+void ldpmp_facet_state_init(const ldpmp_material *m, ldpmp_facet_state *s) {
+  (void)m;
+  memset(s, 0, sizeof(*s));
+}
+
+double ldpmp_facet_inv_shift(double s, double sigma_D0, double *dg_over_s) {
+  double x;
+  if (!isfinite(sigma_D0)) {
+    if (dg_over_s != NULL) {
+      *dg_over_s = 0.0;
+    }
+    return 1.0;
+  }
+  x = s / sigma_D0;
+  if (x > 700.0) {
+    if (dg_over_s != NULL) {
+      *dg_over_s = NAN;
+    }
+    return NAN;
+  }
+  if (x < 1e-3) {
+    double x2 = x * x;
+    if (dg_over_s != NULL) {
+      *dg_over_s = (1.0 / 3.0 + x2 / 30.0) / (sigma_D0 * sigma_D0);
+    }
+    return 1.0 + x2 / 6.0 + x2 * x2 / 120.0;
+  }
+  if (dg_over_s != NULL) {
+    *dg_over_s = (x * cosh(x) - sinh(x)) / (x * x * x * sigma_D0 * sigma_D0);
+  }
+  return sinh(x) / x;
+}
+
+void ldpmp_facet_dev_strain(const ldpmp_material *m, const double eps[4],
+                            double eps_D[3]) {
+  eps_D[0] = (m->split == LDPMP_SPLIT_VD) ? eps[1] - eps[0] : 0.0; /* Eq. 5 */
+  eps_D[1] = eps[2];
+  eps_D[2] = eps[3];
+}
+
+static void dev_stress(const ldpmp_material *m, const double *y,
+                       const double eps_D[3], double sD[3]) {
+  size_t mu;
+  int i;
+  for (i = 0; i < 3; i++) {
+    sD[i] = m->E_long_eff * eps_D[i];
+  }
+  for (mu = 0; mu < m->chain_count; mu++) {
+    for (i = 0; i < 3; i++) {
+      sD[i] += y[3 * mu + i];
+    }
+  }
+}
+
+static double norm3(const double v[3]) {
+  return sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+}
+
+int ldpmp_facet_chain_rhs(const ldpmp_material *m, double tau, const double *y,
+                          const double eps_D0[3], const double rate[3],
+                          double *ydot) {
+  double eD[3], sD[3], g;
+  size_t mu;
+  int i;
+  for (i = 0; i < 3; i++) {
+    eD[i] = eps_D0[i] + rate[i] * tau;
+  }
+  dev_stress(m, y, eD, sD);
+  g = ldpmp_facet_inv_shift(norm3(sD), m->sigma_D0, NULL);
+  if (!isfinite(g)) {
+    return 1;
+  }
+  for (mu = 0; mu < m->chain_count; mu++) {
+    const double E = m->chain[mu].E_mu, th = m->chain[mu].theta_mu;
+    for (i = 0; i < 3; i++) {
+      /* Eq. 10-11: d sigma_mu/dt = E_mu (d eps_D/dt - sigma_mu/(eta_mu a)) */
+      ydot[3 * mu + i] = E * rate[i] - y[3 * mu + i] * g / th;
+    }
+  }
+  return 0;
+}
+
+int ldpmp_facet_chain_jac(const ldpmp_material *m, double tau, const double *y,
+                          const double eps_D0[3], const double rate[3],
+                          double *jac) {
+  double eD[3], sD[3], g, dgs;
+  const size_t n = 3 * m->chain_count;
+  size_t mu, nu;
+  int i, j;
+  for (i = 0; i < 3; i++) {
+    eD[i] = eps_D0[i] + rate[i] * tau;
+  }
+  dev_stress(m, y, eD, sD);
+  g = ldpmp_facet_inv_shift(norm3(sD), m->sigma_D0, &dgs);
+  if (!isfinite(g) || !isfinite(dgs)) {
+    return 1;
+  }
+  for (mu = 0; mu < m->chain_count; mu++) {
+    const double th = m->chain[mu].theta_mu;
+    for (i = 0; i < 3; i++) {
+      const size_t row = 3 * mu + (size_t)i;
+      for (nu = 0; nu < m->chain_count; nu++) {
+        for (j = 0; j < 3; j++) {
+          const size_t col = 3 * nu + (size_t)j;
+          double v = -(y[row] / th) * dgs * sD[j];
+          if (row == col) {
+            v -= g / th;
+          }
+          jac[row * n + col] = v;
+        }
+      }
+    }
+  }
+  return 0;
+}
+
+/* lambda = (1 - exp(-x))/x with its limit 1 at x = 0 */
+static double lambda_of(double x) {
+  if (x < 1e-12) {
+    return 1.0 - 0.5 * x;
+  }
+  if (!isfinite(x)) {
+    return 0.0;
+  }
+  return -expm1(-x) / x;
+}
+
+double ldpmp_facet_instantaneous_modulus(const ldpmp_material *m, double dt,
+                                         double a) {
+  double E = m->E_long_eff;
+  size_t mu;
+  for (mu = 0; mu < m->chain_count; mu++) {
+    /* Eq. 15 */
+    E += m->chain[mu].E_mu * lambda_of(dt / (m->chain[mu].theta_mu * a));
+  }
+  return E;
+}
+
+/* Exponential algorithm, Eqs. 14-16, unit by unit, shift factor frozen at
+ * t_n. Returns Ehat (Eq. 15). */
+static int explicit_chain(const ldpmp_material *m, const double eD_old[3],
+                          const double eD_new[3], double dt,
+                          const ldpmp_facet_state *old, ldpmp_facet_state *s,
+                          double *Ehat) {
+  double sD[3], g, a, dE[3];
+  size_t mu;
+  int i;
+  dev_stress(m, &old->sig_mu[0][0], eD_old, sD);
+  g = ldpmp_facet_inv_shift(norm3(sD), m->sigma_D0, NULL);
+  if (!isfinite(g)) {
+    return LDPMP_ERROR(LDPMP_ENUMERIC,
+                       "facet: shift factor a_sigma underflows at |sigma_D| = "
+                       "%g Pa (sigma_D0 = %g Pa)",
+                       norm3(sD), m->sigma_D0);
+  }
+  a = 1.0 / g;
+  for (i = 0; i < 3; i++) {
+    dE[i] = eD_new[i] - eD_old[i];
+  }
+  *Ehat = m->E_long_eff;
+  for (mu = 0; mu < m->chain_count; mu++) {
+    const double x = dt / (m->chain[mu].theta_mu * a);
+    const double beta = isfinite(x) ? exp(-x) : 0.0;
+    const double lam = lambda_of(x);
+    const double E = m->chain[mu].E_mu;
+    for (i = 0; i < 3; i++) {
+      /* sigma_mu(t_i) = exp(-x) sigma_mu(t_i-1) + E_mu lambda_mu deps_D:
+       * Eq. 14 with Eqs. 15-16 unit by unit */
+      s->sig_mu[mu][i] = beta * old->sig_mu[mu][i] + E * lam * dE[i];
+    }
+    *Ehat += E * lam;
+  }
+  return LDPMP_SUCCESS;
+}
+
+/* Damage on a boundary: find d in [d_old, 1] with
+ *   h(d) = (1 - d) S - B exp(-w_max(d)/w_f) = 0,
+ * w_max(d) = sqrt(max(wN0, d aN)^2 + max(wT0, d aT)^2). Safeguarded Newton
+ * from d_old (the smallest crack growth when several roots exist). */
+static double wmax_of(double d, double aN, double aT, double wN0, double wT0,
+                      double *dw) {
+  double wN = d * aN, wT = d * aT, dN = aN, dT = aT, w;
+  if (wN < wN0) {
+    wN = wN0;
+    dN = 0.0;
+  }
+  if (wT < wT0) {
+    wT = wT0;
+    dT = 0.0;
+  }
+  w = sqrt(wN * wN + wT * wT);
+  if (dw != NULL) {
+    *dw = (w > 0.0) ? (wN * dN + wT * dT) / w : sqrt(dN * dN + dT * dT);
+  }
+  return w;
+}
+
+static int solve_damage(double S, double B, double wf, double aN, double aT,
+                        double wN0, double wT0, double d_old, double *d_out) {
+  double lo = d_old, hi = 1.0, d = d_old, h, dh, dw, w, ex;
+  int it;
+  w = wmax_of(d, aN, aT, wN0, wT0, &dw);
+  h = (1.0 - d) * S - B * exp(-w / wf);
+  if (!(h > 0.0)) {
+    *d_out = d_old;
+    return 0;
+  }
+  for (it = 0; it < 200; it++) {
+    double dn;
+    w = wmax_of(d, aN, aT, wN0, wT0, &dw);
+    ex = exp(-w / wf);
+    h = (1.0 - d) * S - B * ex;
+    if (fabs(h) <= 1e-13 * S) {
+      break;
+    }
+    if (h > 0.0) {
+      lo = d;
+    } else {
+      hi = d;
+    }
+    dh = -S + B * ex * dw / wf;
+    dn = (dh < 0.0) ? d - h / dh : 0.5 * (lo + hi);
+    if (!(dn > lo && dn < hi)) {
+      dn = 0.5 * (lo + hi);
+    }
+    if (hi - lo < 1e-15) {
+      break;
+    }
+    d = dn;
+  }
+  *d_out = d;
+  return 1;
+}
+
+int ldpmp_facet_finish(const ldpmp_material *m, double length,
+                       const double eps_old[4], const double eps_new[4],
+                       const ldpmp_facet_state *old, ldpmp_facet_state *s,
+                       double Ehat, double sigma[4], double tangent[16],
+                       ldpmp_facet_stats *stats) {
+  const int vd = (m->split == LDPMP_SPLIT_VD);
+  const double alpha = m->alpha;
+  double eD[3], eD_old[3], sD[3], eV, eV_old, eNeq, eT, K, sV, slope = 0.0;
+  double C[16];
+  double d = old->damage, fac_all = 1.0, fac_T = 1.0;
+  int tension = 1, on_compaction = 0, i, j;
+  double psi, psiV, psiD[3];
+  size_t mu;
+
+  ldpmp_facet_dev_strain(m, eps_new, eD);
+  ldpmp_facet_dev_strain(m, eps_old, eD_old);
+  dev_stress(m, &s->sig_mu[0][0], eD, sD);
+  /* the volumetric slot carries eps_V (VD) or the whole eps_N (classical) */
+  eV = vd ? eps_new[0] : eps_new[1];
+  eV_old = vd ? eps_old[0] : eps_old[1];
+  eNeq = vd ? eV + alpha * eD[0] : eV; /* Eq. 18 */
+  eT = sqrt(eD[1] * eD[1] + eD[2] * eD[2]);
+
+  /* volumetric part, Eq. 9/13, with the compaction unloading modulus */
+  K = m->E_V;
+  if (m->compaction && old->compacted && old->sigma[0] + old->sigma[1] < 0.0) {
+    double sl;
+    (void)ldpmp_material_compaction_boundary(m, old->epsN_eq_min, &sl);
+    if (isfinite(sl) && sl > K) {
+      K = sl;
+    }
+  }
+  sV = old->sig_V_eff + K * (eV - eV_old);
+
+  memset(C, 0, sizeof(C));
+  if (vd) {
+    C[0 * 4 + 0] = K;
+    C[1 * 4 + 1] = Ehat;
+    C[1 * 4 + 0] = -Ehat;
+  } else {
+    C[0 * 4 + 1] = K;
+  }
+  C[2 * 4 + 2] = Ehat;
+  C[3 * 4 + 3] = Ehat;
+
+  /* compaction boundary, Eq. 34: sigma_N >= sigma_bc(eps_N^eq) */
+  if (m->compaction && eNeq < 0.0) {
+    double bc = ldpmp_material_compaction_boundary(m, eNeq, &slope);
+    if (isfinite(bc) && sV + sD[0] < bc) {
+      sV = bc - sD[0];
+      on_compaction = 1;
+      if (vd) {
+        C[0 * 4 + 0] = slope * (1.0 - alpha) + Ehat;
+        C[0 * 4 + 1] = slope * alpha - Ehat;
+      } else {
+        C[0 * 4 + 1] = slope;
+      }
+    }
+  }
+  s->sig_V_eff = sV;
+  s->compacted = old->compacted || on_compaction;
+  s->epsN_eq_min = fmin(old->epsN_eq_min, eNeq);
+  s->epsN_eq_max = fmax(old->epsN_eq_max, eNeq);
+  s->epsT_max = fmax(old->epsT_max, eT);
+
+  /* fracture (Eqs. 25-33) and friction (Eqs. 35-37) */
+  {
+    const double sN = sV + sD[0];
+    const double T = sqrt(sD[1] * sD[1] + sD[2] * sD[2]);
+    double aN = 0.0, aT = 0.0, S, B = 0.0, wf = 1.0;
+    tension = (sN > 0.0);
+    aT = length * T / m->E_D;
+    if (tension) {
+      aN = length * fmax(0.0, sV / m->E_V + sD[0] / m->E_D);
+    }
+    if (m->fracture) {
+      /* Eq. 26 from the history maxima; Eq. 27 */
+      const double om_h =
+          atan2(s->epsN_eq_max, sqrt(alpha) * s->epsT_max);
+      wf = ldpmp_material_wf(m, om_h);
+      if (tension) {
+        const double om = atan2(sqrt(alpha) * sN, T); /* Eq. 23 */
+        S = sqrt(sN * sN + T * T / alpha);            /* Eq. 22 */
+        B = ldpmp_material_strength_t0(m, om);        /* Eq. 30 */
+      } else {
+        S = T;
+        B = fmax(0.0, ldpmp_material_friction_s0(m, sN)); /* Eq. 36/37 */
+      }
+      if (solve_damage(S, B, wf, aN, aT, old->wN_max, old->wT_max, old->damage,
+                       &d) &&
+          stats != NULL) {
+        stats->damage_solves++;
+      }
+    }
+    s->damage = d;
+    s->wN_max = fmax(old->wN_max, d * aN);
+    s->wT_max = fmax(old->wT_max, d * aT);
+    s->w_eq_max = sqrt(s->wN_max * s->wN_max + s->wT_max * s->wT_max); /* Eq. 28 */
+  }
+  if (tension) {
+    fac_all = 1.0 - d;
+    fac_T = 1.0 - d;
+  } else {
+    fac_all = 1.0;
+    fac_T = 1.0 - d;
+  }
+
+  /* stresses: secant damage on the effective stresses */
+  sigma[0] = fac_all * sV;
+  sigma[1] = fac_all * sD[0];
+  sigma[2] = fac_T * sD[1];
+  sigma[3] = fac_T * sD[2];
+  /* crack strains, Eq. 29: eps - sigma/E - eps_creep */
+  s->eps_crack[0] = (1.0 - fac_all) * sV / m->E_V;
+  s->eps_crack[1] = (1.0 - fac_all) * sD[0] / m->E_D;
+  s->eps_crack[2] = (1.0 - fac_T) * sD[1] / m->E_D;
+  s->eps_crack[3] = (1.0 - fac_T) * sD[2] / m->E_D;
+  for (i = 0; i < 3; i++) {
+    s->eps_creep[i] = eD[i] - sD[i] / m->E_D;
+  }
+
+  /* energies: work by the trapezoidal rule, stored energy of the state */
+  {
+    double de[4], so[4];
+    de[0] = eV - eV_old;
+    de[1] = eD[0] - eD_old[0];
+    de[2] = eD[1] - eD_old[1];
+    de[3] = eD[2] - eD_old[2];
+    for (i = 0; i < 4; i++) {
+      so[i] = old->sigma[i];
+    }
+    s->work = old->work;
+    for (i = 0; i < 4; i++) {
+      s->work += 0.5 * (so[i] + sigma[i]) * de[i];
+    }
+  }
+  {
+    double Kc = m->E_V;
+    if (s->compacted && sigma[0] + sigma[1] < 0.0) {
+      double sl;
+      (void)ldpmp_material_compaction_boundary(m, s->epsN_eq_min, &sl);
+      if (isfinite(sl) && sl > Kc) {
+        Kc = sl;
+      }
+    }
+    psiV = 0.5 * sV * sV / Kc;
+    for (i = 0; i < 3; i++) {
+      psiD[i] = 0.5 * m->E_long_eff * eD[i] * eD[i];
+      for (mu = 0; mu < m->chain_count; mu++) {
+        psiD[i] += 0.5 * s->sig_mu[mu][i] * s->sig_mu[mu][i] / m->chain[mu].E_mu;
+      }
+    }
+    psi = fac_all * (psiV + psiD[0]) + fac_T * (psiD[1] + psiD[2]);
+    s->dissipated = s->work - psi;
+  }
+
+  for (i = 0; i < 4; i++) {
+    s->eps_old[i] = eps_new[i];
+    s->sigma[i] = sigma[i];
+  }
+  if (tangent != NULL) {
+    for (i = 0; i < 4; i++) {
+      const double f = (i < 2) ? fac_all : fac_T;
+      for (j = 0; j < 4; j++) {
+        tangent[i * 4 + j] = f * C[i * 4 + j];
+      }
+    }
+  }
+  return LDPMP_SUCCESS;
+}
+
+int ldpmp_facet_integrator_create(const ldpmp_material *m,
+                                  ldpmp_integrator_kind kind,
+                                  const ldpmp_integrator_options *opt,
+                                  ldpmp_facet_integrator **out) {
+  ldpmp_facet_integrator *w;
+  *out = NULL;
+  if (m == NULL || !m->finalized) {
+    return LDPMP_ERROR(LDPMP_EINVAL,
+                       "facet integrator: material not finalized");
+  }
+  if (kind != LDPMP_INTEGRATOR_EXPLICIT && kind != LDPMP_INTEGRATOR_CVODE) {
+    return LDPMP_ERROR(LDPMP_EINVAL, "facet integrator: unknown kind %d",
+                       (int)kind);
+  }
+  w = calloc(1, sizeof(*w));
+  if (w == NULL) {
+    return LDPMP_ERROR(LDPMP_ENOMEM, "facet integrator: out of memory");
+  }
+  w->m = m;
+  w->kind = kind;
+  if (opt != NULL) {
+    w->opt = *opt;
+  } else {
+    ldpmp_integrator_options_defaults(&w->opt);
+  }
+  if (!(w->opt.rtol > 0.0) || !(w->opt.atol > 0.0) || w->opt.max_steps <= 0) {
+    free(w);
+    return LDPMP_ERROR(LDPMP_EINVAL,
+                       "facet integrator: rtol, atol and max_steps must be "
+                       "positive (got %g, %g, %ld)",
+                       opt->rtol, opt->atol, opt->max_steps);
+  }
+  if (kind == LDPMP_INTEGRATOR_CVODE) {
+    int rc = ldpmp_facet_cvode_create(w);
+    if (rc != LDPMP_SUCCESS) {
+      free(w);
+      return rc;
+    }
+  }
+  *out = w;
+  return LDPMP_SUCCESS;
+}
+
+void ldpmp_facet_integrator_destroy(ldpmp_facet_integrator **w) {
+  if (w == NULL || *w == NULL) {
+    return;
+  }
+  ldpmp_facet_cvode_destroy(*w);
+  free(*w);
+  *w = NULL;
+}
+
+ldpmp_integrator_kind ldpmp_facet_integrator_kind(
+    const ldpmp_facet_integrator *w) {
+  return w->kind;
+}
+
+int ldpmp_facet_advance(ldpmp_facet_integrator *w, double length,
+                        const double eps_old[4], const double eps_new[4],
+                        double dt, const ldpmp_facet_state *old,
+                        ldpmp_facet_state *new_state, double sigma[4],
+                        double tangent[16], ldpmp_facet_stats *stats) {
+  const ldpmp_material *m = w->m;
+  ldpmp_facet_state s;
+  double eD_old[3], eD_new[3], Ehat = 0.0, sig[4], tan_local[16];
+  int i, rc;
+
+  if (!(dt >= 0.0) || !isfinite(dt)) {
+    return LDPMP_ERROR(LDPMP_EINVAL, "facet advance: dt must be >= 0 (got %g s)", dt);
+  }
+  if (m->fracture && !(length > 0.0 && isfinite(length))) {
+    return LDPMP_ERROR(LDPMP_EINVAL,
+                       "facet advance: length must be positive (got %g m)", length);
+  }
+  for (i = 0; i < 4; i++) {
+    if (!isfinite(eps_old[i]) || !isfinite(eps_new[i])) {
+      return LDPMP_ERROR(LDPMP_ENUMERIC,
+                         "facet advance: non-finite strain component %d", i);
+    }
+  }
+  s = *old;
+  ldpmp_facet_dev_strain(m, eps_old, eD_old);
+  ldpmp_facet_dev_strain(m, eps_new, eD_new);
+  if (stats != NULL) {
+    stats->advances++;
+  }
+  if (w->kind == LDPMP_INTEGRATOR_CVODE && m->chain_count > 0 && dt > 0.0) {
+    rc = ldpmp_facet_cvode_chain(w, eD_old, eD_new, dt, old, &s, &Ehat, stats);
+  } else {
+    rc = explicit_chain(m, eD_old, eD_new, dt, old, &s, &Ehat);
+    if (stats != NULL) {
+      stats->steps++;
+    }
+  }
+  if (rc == LDPMP_SUCCESS) {
+    rc = ldpmp_facet_finish(m, length, eps_old, eps_new, old, &s, Ehat, sig,
+                            tan_local, stats);
+  }
+  if (rc == LDPMP_SUCCESS) {
+    for (i = 0; i < 4; i++) {
+      if (!isfinite(sig[i])) {
+        rc = LDPMP_ERROR(LDPMP_ENUMERIC,
+                         "facet advance: stress component %d is not finite "
+                         "(eps_new = %g %g %g %g, dt = %g s)",
+                         i, eps_new[0], eps_new[1], eps_new[2], eps_new[3], dt);
+        break;
+      }
+    }
+  }
+  if (rc != LDPMP_SUCCESS) {
+    if (stats != NULL) {
+      stats->failures++;
+    }
+    return rc;
+  }
+  *new_state = s;
+  for (i = 0; i < 4; i++) {
+    sigma[i] = sig[i];
+  }
+  if (tangent != NULL) {
+    memcpy(tangent, tan_local, sizeof(tan_local));
+  }
+  return LDPMP_SUCCESS;
+}
+
+double ldpmp_facet_crack_opening(const ldpmp_facet_state *s) {
+  return s->w_eq_max;
+}
+
+double ldpmp_facet_damage(const ldpmp_material *m, const ldpmp_facet_state *s) {
+  (void)m;
+  return s->damage;
+}
+
+double ldpmp_facet_creep_strain(const ldpmp_facet_state *s) {
+  return norm3(s->eps_creep);
+}
+
+double ldpmp_facet_dissipated(const ldpmp_facet_state *s) {
+  return s->dissipated;
+}

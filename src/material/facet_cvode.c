@@ -1,0 +1,230 @@
+/* CVODE adapter of the facet law: the only file that includes SUNDIALS.
+ * One SUNContext + CVODE memory per integrator object (= per thread),
+ * re-initialised per facet step with CVodeReInit; BDF, Newton, dense
+ * linear solver with the analytic Jacobian of facet.c. Status mapping:
+ * CVODE callbacks return 0 (ok), 1 (recoverable: shift factor overflow);
+ * CVODE failures become LDPMP_ENUMERIC with the flag name. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cvode/cvode.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_types.h>
+#include <sundials/sundials_version.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include "material/facet_impl.h"
+
+typedef struct {
+  SUNContext ctx;
+  void *mem;
+  N_Vector y;
+  SUNMatrix A;
+  SUNLinearSolver LS;
+  sunindextype n;
+  const ldpmp_material *m;
+  double eps_D0[3];
+  double rate[3];
+  double *jac; /* n x n row-major scratch */
+  int initialised;
+} cvode_ws;
+
+static int rhs_fn(sunrealtype t, N_Vector y, N_Vector ydot, void *user) {
+  cvode_ws *ws = user;
+  return ldpmp_facet_chain_rhs(ws->m, t, N_VGetArrayPointer(y), ws->eps_D0,
+                               ws->rate, N_VGetArrayPointer(ydot));
+}
+
+static int jac_fn(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J,
+                  void *user, N_Vector t1, N_Vector t2, N_Vector t3) {
+  cvode_ws *ws = user;
+  sunindextype i, j;
+  int rc;
+  (void)fy;
+  (void)t1;
+  (void)t2;
+  (void)t3;
+  rc = ldpmp_facet_chain_jac(ws->m, t, N_VGetArrayPointer(y), ws->eps_D0,
+                             ws->rate, ws->jac);
+  if (rc != 0) {
+    return rc;
+  }
+  for (i = 0; i < ws->n; i++) {
+    for (j = 0; j < ws->n; j++) {
+      SM_ELEMENT_D(J, i, j) = ws->jac[i * ws->n + j];
+    }
+  }
+  return 0;
+}
+
+static void quiet_err(int code, const char *module, const char *function,
+                      char *msg, void *user) {
+  (void)code;
+  (void)module;
+  (void)function;
+  (void)msg;
+  (void)user; /* errors are reported through the return flag */
+}
+
+void ldpmp_facet_cvode_destroy(ldpmp_facet_integrator *w) {
+  cvode_ws *ws;
+  if (w == NULL || w->cvode == NULL) {
+    return;
+  }
+  ws = w->cvode;
+  if (ws->mem != NULL) {
+    CVodeFree(&ws->mem);
+  }
+  if (ws->LS != NULL) {
+    SUNLinSolFree(ws->LS);
+  }
+  if (ws->A != NULL) {
+    SUNMatDestroy(ws->A);
+  }
+  if (ws->y != NULL) {
+    N_VDestroy(ws->y);
+  }
+  if (ws->ctx != NULL) {
+    SUNContext_Free(&ws->ctx);
+  }
+  free(ws->jac);
+  free(ws);
+  w->cvode = NULL;
+}
+
+int ldpmp_facet_cvode_create(ldpmp_facet_integrator *w) {
+  cvode_ws *ws = calloc(1, sizeof(*ws));
+  const char *what = "";
+  int flag;
+  if (ws == NULL) {
+    return LDPMP_ERROR(LDPMP_ENOMEM, "cvode: out of memory");
+  }
+  w->cvode = ws;
+  ws->m = w->m;
+  ws->n = (sunindextype)(3 * w->m->chain_count);
+  if (ws->n == 0) {
+    return LDPMP_SUCCESS; /* no Maxwell unit: nothing to integrate */
+  }
+#if SUNDIALS_VERSION_MAJOR >= 7
+  flag = SUNContext_Create(SUN_COMM_NULL, &ws->ctx);
+#else
+  flag = SUNContext_Create(NULL, &ws->ctx);
+#endif
+  if (flag != 0) {
+    what = "SUNContext_Create";
+    goto fail;
+  }
+  ws->jac = malloc(sizeof(double) * (size_t)(ws->n * ws->n));
+  ws->y = N_VNew_Serial(ws->n, ws->ctx);
+  ws->A = SUNDenseMatrix(ws->n, ws->n, ws->ctx);
+  if (ws->jac == NULL || ws->y == NULL || ws->A == NULL) {
+    what = "allocation";
+    goto fail;
+  }
+  ws->LS = SUNLinSol_Dense(ws->y, ws->A, ws->ctx);
+  ws->mem = CVodeCreate(CV_BDF, ws->ctx);
+  if (ws->LS == NULL || ws->mem == NULL) {
+    what = "CVodeCreate";
+    goto fail;
+  }
+  N_VConst(0.0, ws->y);
+  if (CVodeInit(ws->mem, rhs_fn, 0.0, ws->y) != CV_SUCCESS) {
+    what = "CVodeInit";
+    goto fail;
+  }
+  if (CVodeSStolerances(ws->mem, w->opt.rtol, w->opt.atol) != CV_SUCCESS) {
+    what = "CVodeSStolerances";
+    goto fail;
+  }
+  if (CVodeSetUserData(ws->mem, ws) != CV_SUCCESS ||
+      CVodeSetLinearSolver(ws->mem, ws->LS, ws->A) != CV_SUCCESS ||
+      CVodeSetJacFn(ws->mem, jac_fn) != CV_SUCCESS ||
+      CVodeSetMaxNumSteps(ws->mem, w->opt.max_steps) != CV_SUCCESS ||
+      CVodeSetErrHandlerFn(ws->mem, quiet_err, NULL) != CV_SUCCESS) {
+    what = "CVode settings";
+    goto fail;
+  }
+  return LDPMP_SUCCESS;
+fail:
+  ldpmp_facet_cvode_destroy(w);
+  return LDPMP_ERROR(LDPMP_ENOMEM, "cvode: %s failed", what);
+}
+
+int ldpmp_facet_cvode_chain(ldpmp_facet_integrator *w, const double eps_D_old[3],
+                            const double eps_D_new[3], double dt,
+                            const ldpmp_facet_state *old, ldpmp_facet_state *s,
+                            double *Ehat, ldpmp_facet_stats *stats) {
+  cvode_ws *ws = w->cvode;
+  const ldpmp_material *m = w->m;
+  double *y, t = 0.0, h0, sD[3], g;
+  long nst = 0, nfe = 0, nje = 0, netf = 0, ncf = 0;
+  sunrealtype hlast = 0.0;
+  size_t mu;
+  int i, flag;
+
+  for (i = 0; i < 3; i++) {
+    ws->eps_D0[i] = eps_D_old[i];
+    ws->rate[i] = (eps_D_new[i] - eps_D_old[i]) / dt;
+  }
+  y = N_VGetArrayPointer(ws->y);
+  for (mu = 0; mu < m->chain_count; mu++) {
+    for (i = 0; i < 3; i++) {
+      y[3 * mu + i] = old->sig_mu[mu][i];
+    }
+  }
+  flag = CVodeReInit(ws->mem, 0.0, ws->y);
+  if (flag == CV_SUCCESS) {
+    h0 = old->h_last;
+    if (!(h0 > 0.0) || h0 > dt) {
+      h0 = 0.0; /* let CVODE estimate */
+    }
+    flag = CVodeSetInitStep(ws->mem, h0);
+  }
+  if (flag == CV_SUCCESS) {
+    flag = CVodeSetStopTime(ws->mem, dt);
+  }
+  if (flag == CV_SUCCESS) {
+    flag = CVode(ws->mem, dt, ws->y, &t, CV_NORMAL);
+  }
+  (void)CVodeGetNumSteps(ws->mem, &nst);
+  (void)CVodeGetNumRhsEvals(ws->mem, &nfe);
+  (void)CVodeGetNumJacEvals(ws->mem, &nje);
+  (void)CVodeGetNumErrTestFails(ws->mem, &netf);
+  (void)CVodeGetNumNonlinSolvConvFails(ws->mem, &ncf);
+  (void)CVodeGetLastStep(ws->mem, &hlast);
+  if (stats != NULL) {
+    stats->steps += nst;
+    stats->rhs_evals += nfe;
+    stats->jac_evals += nje;
+    stats->failures += netf + ncf;
+  }
+  if (flag < 0) {
+    return LDPMP_ERROR(LDPMP_ENUMERIC,
+                       "cvode: %s at t = %g of dt = %g s after %ld steps "
+                       "(deviatoric strain %g %g %g -> %g %g %g)",
+                       CVodeGetReturnFlagName(flag), t, dt, nst, eps_D_old[0],
+                       eps_D_old[1], eps_D_old[2], eps_D_new[0], eps_D_new[1],
+                       eps_D_new[2]);
+  }
+  for (mu = 0; mu < m->chain_count; mu++) {
+    for (i = 0; i < 3; i++) {
+      s->sig_mu[mu][i] = y[3 * mu + i];
+    }
+  }
+  s->h_last = hlast;
+  for (i = 0; i < 3; i++) {
+    sD[i] = m->E_long_eff * eps_D_new[i];
+    for (mu = 0; mu < m->chain_count; mu++) {
+      sD[i] += y[3 * mu + i];
+    }
+  }
+  g = ldpmp_facet_inv_shift(sqrt(sD[0] * sD[0] + sD[1] * sD[1] + sD[2] * sD[2]),
+                            m->sigma_D0, NULL);
+  if (!isfinite(g)) {
+    return LDPMP_ERROR(LDPMP_ENUMERIC, "cvode: shift factor overflow at end of step");
+  }
+  *Ehat = ldpmp_facet_instantaneous_modulus(m, dt, 1.0 / g);
+  return LDPMP_SUCCESS;
+}

@@ -1,0 +1,64 @@
+/* Internal interface of the facet law (not installed). The model is written
+ * once here (rate equations, shift factor, return to the boundaries); the
+ * explicit integrator (facet.c) and the CVODE adapter (facet_cvode.c) both
+ * call it. SI units. */
+#ifndef LDPMP_FACET_IMPL_H
+#define LDPMP_FACET_IMPL_H
+
+#include "ldpmp/material.h"
+
+struct ldpmp_facet_integrator {
+  const ldpmp_material *m;
+  ldpmp_integrator_kind kind;
+  ldpmp_integrator_options opt;
+  void *cvode; /* adapter workspace (facet_cvode.c), NULL for explicit */
+};
+
+/* 1/a_sigma(s) = sigma_D0 sinh(s/sigma_D0)/s (Eq. 12 inverted) at the
+ * equivalent deviatoric stress s >= 0; *dg_over_s (may be NULL) receives
+ * (d(1/a)/ds)/s, finite at s = 0. Returns NaN if sinh would overflow. */
+double ldpmp_facet_inv_shift(double s, double sigma_D0, double *dg_over_s);
+
+/* Chain ODE of Eqs. 10-11 in vector form: y = unit stresses (3 per unit,
+ * components ND, M, L), tau = time since t_n, eps_D(tau) = eps_D0 + rate
+ * tau. ydot = dy/dtau. Returns 0, or 1 (recoverable) if the shift factor
+ * overflows. */
+int ldpmp_facet_chain_rhs(const ldpmp_material *m, double tau, const double *y,
+                          const double eps_D0[3], const double rate[3],
+                          double *ydot);
+/* Dense Jacobian d ydot / d y, row-major n x n with n = 3 chain_count. */
+int ldpmp_facet_chain_jac(const ldpmp_material *m, double tau, const double *y,
+                          const double eps_D0[3], const double rate[3],
+                          double *jac);
+
+/* The instantaneous deviatoric modulus of Eq. 15 over dt with shift factor
+ * a (a = 1/inv_shift). */
+double ldpmp_facet_instantaneous_modulus(const ldpmp_material *m, double dt,
+                                         double a);
+
+/* Deviatoric strain vector (ND, M, L) of a total strain (V, N, M, L), for
+ * the split of m. */
+void ldpmp_facet_dev_strain(const ldpmp_material *m, const double eps[4],
+                            double eps_D[3]);
+
+/* Everything after the chain update: volumetric part, compaction, fracture
+ * and friction boundaries, crack/creep strains, energies, tangent. s holds
+ * old history and the NEW unit stresses sig_mu on entry. Ehat = dsigma_D /
+ * deps_D of the chain over the step (Eq. 15, long-term unit included). */
+int ldpmp_facet_finish(const ldpmp_material *m, double length,
+                       const double eps_old[4], const double eps_new[4],
+                       const ldpmp_facet_state *old, ldpmp_facet_state *s,
+                       double Ehat, double sigma[4], double tangent[16],
+                       ldpmp_facet_stats *stats);
+
+/* CVODE adapter (facet_cvode.c). */
+int ldpmp_facet_cvode_create(ldpmp_facet_integrator *w);
+void ldpmp_facet_cvode_destroy(ldpmp_facet_integrator *w);
+/* Integrate the chain from old->sig_mu over dt into s->sig_mu; sets
+ * s->h_last and *Ehat (Eq. 15 at the end-of-step shift factor). */
+int ldpmp_facet_cvode_chain(ldpmp_facet_integrator *w, const double eps_D_old[3],
+                            const double eps_D_new[3], double dt,
+                            const ldpmp_facet_state *old, ldpmp_facet_state *s,
+                            double *Ehat, ldpmp_facet_stats *stats);
+
+#endif
