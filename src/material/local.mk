@@ -8,3 +8,8 @@ check_PROGRAMS += tests/test_material_visco
 tests_test_material_visco_SOURCES = tests/test_material_visco.c tests/material_util.h
 tests_test_material_visco_LDADD = libldpmp.la $(LDPMP_DEPS_LIBS)
 TESTS += tests/test_material_visco
+
+check_PROGRAMS += tests/test_material_inelastic
+tests_test_material_inelastic_SOURCES = tests/test_material_inelastic.c tests/material_util.h
+tests_test_material_inelastic_LDADD = libldpmp.la $(LDPMP_DEPS_LIBS)
+TESTS += tests/test_material_inelastic
