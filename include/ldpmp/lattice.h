@@ -1,0 +1,159 @@
+/**
+ * @file lattice.h
+ * @brief The LDPM lattice: 6-DOF nodes, facet kinematics (Eqs. 1-3), the
+ *        volumetric strain options (Eq. 4 per tetrahedron, linearised volume
+ *        change, per-particle cell), internal forces by virtual work, the
+ *        tangent and its sparse (CSC) assembly with the pattern and scatter
+ *        map built once.
+ *
+ * Units: SI throughout (m, rad, Pa, N, N m, J, s).
+ *
+ * DOF numbering: node a owns DOFs 6a..6a+5 = (u_x, u_y, u_z, theta_x,
+ * theta_y, theta_z).
+ *
+ * Kinematics of facet k between nodes i and j with centroid c (Eqs. 1-3):
+ *   u_C = [u_j + theta_j x (c - x_j)] - [u_i + theta_i x (c - x_i)],
+ *   eps_N = n.u_C / l, eps_M = m.u_C / l, eps_L = l_vec.u_C / l.
+ *
+ * Virtual work with the volumetric-deviatoric split: the facet law returns
+ * (sigma_V, sigma_ND, sigma_M, sigma_L) for the strains (eps_V, eps_N, eps_M,
+ * eps_L) and the internal work density is
+ *   sigma_V d eps_V + sigma_ND d(eps_N - eps_V) + sigma_M d eps_M + sigma_L d eps_L,
+ * so the generalised stress conjugate to (eps_V, eps_N, eps_M, eps_L) is
+ * s = (sigma_V - sigma_ND, sigma_ND, sigma_M, sigma_L) and
+ *   f_int = sum_k Gamma_k l_k B_k^T s_k,  K = sum_k Gamma_k l_k B_k^T P T_k B_k
+ * where B_k (4 x stencil DOFs) has the volumetric row (which couples every
+ * node of the tetrahedron, or of the two cells) on top of the 3x12 facet map.
+ * With the classical split (material without V-D split) the volumetric row
+ * is dropped and s = (0, sigma_N, sigma_M, sigma_L). See docs/formulation.md,
+ * section "Lattice and solver".
+ *
+ * Threading: ldpmp_lattice_evaluate() runs the facet updates in parallel
+ * (OpenMP, one facet integrator per thread) and assembles serially in a
+ * fixed order, so results are bit-identical for any thread count.
+ */
+#ifndef LDPMP_LATTICE_H
+#define LDPMP_LATTICE_H
+
+#include <stddef.h>
+#include "ldpmp/core.h"
+#include "ldpmp/mesh.h"
+#include "ldpmp/material.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** How the volumetric strain eps_V handed to a facet is computed. */
+typedef enum {
+  /** Eq. 4: eps_V,e = 1/(3 Omega_e0) sum_{k in tet} Gamma_k l_k eps_N,k
+   *  (default; one constraint per tetrahedron). */
+  LDPMP_VOLSTRAIN_TET = 0,
+  /** Linearised volume change of the tetrahedron (Omega_e - Omega_e0) /
+   *  (3 Omega_e0) from the node translations. */
+  LDPMP_VOLSTRAIN_VOLUME = 1,
+  /** Per particle cell: eps_V,i = 1/(3 V_i) sum_{k in cell i} Gamma_k d_ik
+   *  eps_N,k with V_i = 1/3 sum Gamma_k d_ik; a facet uses the d-weighted
+   *  mean of its two cells (wider stencil, about one constraint per node). */
+  LDPMP_VOLSTRAIN_CELL = 2
+} ldpmp_volstrain_kind;
+
+/** Lattice options (plain struct; fill with ldpmp_lattice_options_defaults). */
+typedef struct {
+  ldpmp_volstrain_kind volstrain; /**< default LDPMP_VOLSTRAIN_TET */
+  ldpmp_integrator_kind integrator; /**< facet integrator, default explicit */
+  ldpmp_integrator_options integrator_options;
+  int threads; /**< OpenMP threads for the facet loop; 0 = runtime default */
+} ldpmp_lattice_options;
+
+void ldpmp_lattice_options_defaults(ldpmp_lattice_options *o);
+
+/** Opaque lattice (holds per-facet states, kinematics, sparse pattern). */
+typedef struct ldpmp_lattice ldpmp_lattice;
+
+/**
+ * Build the lattice on @p mesh with material @p mat (finalized). Both must
+ * outlive the lattice. Builds the B maps, the volumetric rows, the CSC
+ * pattern of the full 6*node_count system and the scatter map; initialises
+ * all facet states.
+ * @return LDPMP_SUCCESS, LDPMP_EINVAL (degenerate facet/tet), LDPMP_ENOMEM.
+ */
+int ldpmp_lattice_create(const ldpmp_mesh *mesh, const ldpmp_material *mat,
+                         const ldpmp_lattice_options *opt,
+                         ldpmp_lattice **out);
+void ldpmp_lattice_destroy(ldpmp_lattice **lat);
+
+/** Number of DOFs (6 * node_count). */
+size_t ldpmp_lattice_dof_count(const ldpmp_lattice *lat);
+const ldpmp_mesh *ldpmp_lattice_mesh(const ldpmp_lattice *lat);
+const ldpmp_material *ldpmp_lattice_material(const ldpmp_lattice *lat);
+
+/** CSC pattern of the full tangent (square, n = dof_count, symmetric
+ *  pattern, row indices sorted in each column). Arrays owned by lat. */
+void ldpmp_lattice_pattern(const ldpmp_lattice *lat, size_t *n,
+                           const int **colptr, const int **rowind);
+
+/**
+ * Facet strains for displacement vector @p u (dof_count): eps (4*facet_count,
+ * order eps_V, eps_N, eps_M, eps_L) — the volumetric strain per the chosen
+ * option (0 with the classical split). Pure kinematics, no state change.
+ */
+int ldpmp_lattice_strains(const ldpmp_lattice *lat, const double *u,
+                          double *eps);
+
+/** Per-facet statistics and results of the last evaluate. */
+typedef struct {
+  ldpmp_facet_stats facet; /**< summed over facets */
+  double facet_seconds;    /**< wall time of the facet updates */
+  double assembly_seconds; /**< wall time of residual + tangent assembly */
+} ldpmp_lattice_stats;
+
+/**
+ * Trial evaluation at displacement @p u (the converged state is u_old, set by
+ * the last ldpmp_lattice_commit, time step @p dt in s): every facet is
+ * advanced from its committed state (never modified here) with strains
+ * linear in time; the internal force vector f_int (dof_count, N and N m) and,
+ * if @p kvalues is not NULL, the tangent values in the lattice pattern
+ * (nnz doubles) are assembled.
+ * @return LDPMP_SUCCESS or LDPMP_ENUMERIC (message names facet and problem).
+ */
+int ldpmp_lattice_evaluate(ldpmp_lattice *lat, const double *u, double dt,
+                           double *f_int, double *kvalues,
+                           ldpmp_lattice_stats *stats);
+
+/** Accept the last trial evaluation as the converged state at u. */
+void ldpmp_lattice_commit(ldpmp_lattice *lat, const double *u);
+
+/** Energies of the committed state (J): internal work sum_k Gamma_k l_k
+ *  work_k (the facet law's cumulative work density int sigma . d eps) and
+ *  dissipated sum_k Gamma_k l_k ldpmp_facet_dissipated(k); the stored
+ *  energy is internal - dissipated. */
+void ldpmp_lattice_energies(const ldpmp_lattice *lat, double *internal,
+                            double *dissipated);
+
+/** Committed per-facet data for output. Arrays of facet_count (or 4x). */
+const ldpmp_facet_state *ldpmp_lattice_states(const ldpmp_lattice *lat);
+/** Committed strains (4 per facet) and stresses (4 per facet:
+ *  sigma_V, sigma_ND, sigma_M, sigma_L). */
+const double *ldpmp_lattice_committed_strain(const ldpmp_lattice *lat);
+const double *ldpmp_lattice_committed_stress(const ldpmp_lattice *lat);
+
+/** Raw state access for checkpoints: committed states, strains, stresses
+ *  (restored verbatim). */
+size_t ldpmp_lattice_state_bytes(const ldpmp_lattice *lat);
+void ldpmp_lattice_state_save(const ldpmp_lattice *lat, void *buf);
+void ldpmp_lattice_state_load(ldpmp_lattice *lat, const void *buf);
+
+/**
+ * Facet kinematic map (Eqs. 1-3): the 3x12 row-major matrix B with
+ * (eps_N, eps_M, eps_L) = B (u_i, theta_i, u_j, theta_j).
+ */
+void ldpmp_facet_bmatrix(const double xi[3], const double xj[3],
+                         const double c[3], const double n[3],
+                         const double m[3], const double l[3], double length,
+                         double B[36]);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* LDPMP_LATTICE_H */

@@ -1,0 +1,62 @@
+/* Private: solver internals shared by solver.c and io/checkpoint.c. */
+#ifndef LDPMP_SOLVER_IMPL_H
+#define LDPMP_SOLVER_IMPL_H
+
+#include "ldpmp/solver.h"
+
+#define LDPMP_DOF_SLAVE 3 /* internal kind of a node DOF tied to a platen */
+
+typedef struct {
+  double x[3];        /* master position (m) */
+  ldpmp_contact contact;
+  int normal_axis;
+  size_t *nodes;
+  size_t count;
+} ldpmp_platen;
+
+struct ldpmp_bc {
+  const ldpmp_mesh *mesh;
+  size_t node_count;
+  size_t platen_count, platen_cap;
+  ldpmp_platen *platen;
+  size_t ext_cap;
+  int *kind;      /* per extended DOF */
+  int *channel;   /* per extended DOF, -1: none */
+  double *scale;  /* per extended DOF */
+  int *slave_of;  /* per node DOF: platen index or -1 */
+};
+
+struct ldpmp_solver {
+  ldpmp_lattice *lat;
+  const ldpmp_bc *bc;
+  const ldpmp_loading *ld;
+  ldpmp_solver_options opt;
+  size_t ndof, next, nred;
+  /* node DOF -> extended DOFs */
+  size_t *dep_ptr, *dep_ext;
+  double *dep_coef;
+  long *red_index; /* per extended DOF, -1 if prescribed/slave */
+  long *red_ext;   /* reduced -> extended */
+  /* reduced pattern and scatter from the full pattern */
+  int *rcolptr, *rrowind;
+  size_t rnnz;
+  size_t nscatter;
+  size_t *sc_full, *sc_red;
+  double *sc_coef;
+  int *rdiag; /* position of each diagonal entry */
+  double regularisation;
+  ldpmp_linsolve *ls;
+  int have_factor;
+  /* vectors */
+  double *u, *f, *kfull, *kred, *R, *du;
+  double *v, *v_trial, *v_best; /* extended values committed / trial */
+  double *g, *g_trial;          /* generalised forces */
+  double force_floor;
+  /* time */
+  long step, step_count;
+  double *times;
+  double time;
+  double external_work;
+};
+
+#endif
