@@ -13,3 +13,8 @@ check_PROGRAMS += tests/test_material_inelastic
 tests_test_material_inelastic_SOURCES = tests/test_material_inelastic.c tests/material_util.h
 tests_test_material_inelastic_LDADD = libldpmp.la $(LDPMP_DEPS_LIBS)
 TESTS += tests/test_material_inelastic
+
+check_PROGRAMS += tests/test_material_integrators
+tests_test_material_integrators_SOURCES = tests/test_material_integrators.c tests/material_util.h
+tests_test_material_integrators_LDADD = libldpmp.la $(LDPMP_DEPS_LIBS)
+TESTS += tests/test_material_integrators

@@ -1,0 +1,202 @@
+/* Facet law, integrators: the analytic CVODE Jacobian against central
+ * finite differences of the rate equations; explicit vs CVODE agreement on
+ * nonlinear histories (Eyring chain, cracking); first-order convergence of
+ * the explicit scheme as dt halves; invariance of `old`; error paths. */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "tap.h"
+#include "material_util.h"
+#include "material/facet_impl.h"
+
+static void eyring_chain(ldpmp_material *m, int fracture) {
+  static const double th[4] = {0.13, 1.1, 9.7, 83.0};
+  static const double fr[4] = {0.31, 0.22, 0.17, 0.12};
+  int i;
+  ldpmp_material_defaults(m);
+  m->E = 2.9e9;
+  m->nu = 0.36;
+  m->chain_count = 4;
+  for (i = 0; i < 4; i++) {
+    m->chain[i].E_mu = fr[i] * m->E / (1 + m->nu);
+    m->chain[i].theta_mu = th[i];
+  }
+  m->sigma_D0 = 3.3e6;
+  if (fracture) {
+    m->fracture = 1;
+    m->f_t = 45e6;
+    m->f_s = 60e6;
+    m->G_ft = 150;
+    m->G_fs = 600;
+    m->mu0 = 0.2;
+    m->n_t = 0.3;
+  }
+}
+
+static void test_jacobian(void) {
+  ldpmp_material m;
+  double y[12], ydot_p[12], ydot_m[12], jac[144], eD0[3] = {1.1e-3, -0.4e-3, 2.3e-3},
+         rate[3] = {2e-4, 1e-4, -3e-4};
+  double worst = 0.0, scale;
+  int i, j, pass;
+  eyring_chain(&m, 0);
+  ldpmp_material_finalize(&m, NULL);
+  for (pass = 0; pass < 2; pass++) {
+    /* pass 0: stresses of a few sigma_D0 (sinh branch); pass 1: tiny
+     * stresses (series branch of the shift factor) */
+    double amp = pass == 0 ? 2.7e6 : 1.0;
+    for (i = 0; i < 12; i++) {
+      y[i] = amp * sin(1.3 * i + 0.4);
+    }
+    if (pass == 1) {
+      for (i = 0; i < 3; i++) {
+        eD0[i] = 1e-12 * (i + 1);
+      }
+    }
+    ldpmp_facet_chain_jac(&m, 0.37, y, eD0, rate, jac);
+    scale = 0.0;
+    for (i = 0; i < 144; i++) {
+      scale = fmax(scale, fabs(jac[i]));
+    }
+    for (j = 0; j < 12; j++) {
+      double h = 1e-6 * fmax(fabs(y[j]), 1e4), keep = y[j];
+      y[j] = keep + h;
+      ldpmp_facet_chain_rhs(&m, 0.37, y, eD0, rate, ydot_p);
+      y[j] = keep - h;
+      ldpmp_facet_chain_rhs(&m, 0.37, y, eD0, rate, ydot_m);
+      y[j] = keep;
+      for (i = 0; i < 12; i++) {
+        double fd = (ydot_p[i] - ydot_m[i]) / (2 * h);
+        worst = fmax(worst, fabs(fd - jac[i * 12 + j]) / scale);
+      }
+    }
+    tap_ok(worst < 1e-7, "analytic Jacobian = central differences (%s), max "
+                         "err %.2g of max |J|", pass ? "tiny stress" : "|sigma| ~ sigma_D0",
+           worst);
+  }
+}
+
+/* ramp-and-hold: shear ramp 0..8 s, hold 8..16 s; with tension on top for
+ * the cracking history. Samples stress every 0.5 s. */
+#define NSAMP 32
+static int history(const ldpmp_material *m, int kind, double rtol, double dt,
+                   int cracking, double out[NSAMP][4], ldpmp_facet_stats *st) {
+  drv d;
+  double e[4];
+  int i, n = (int)(0.5 / dt + 0.5), k, rc = 0;
+  drv_init(&d, m, (ldpmp_integrator_kind)kind, rtol, 1e-6, 1e-4);
+  for (k = 0; k < NSAMP; k++) {
+    for (i = 0; i < n; i++) {
+      double t = d.t + dt, r = fmin(t, 8.0);
+      set_eps(e, 0, cracking ? 2.4e-3 * r : 0.0, 2.5e-3 * r, 0.7e-3 * r);
+      if (cracking && t > 8.0) { /* keep opening after the hold start */
+        e[1] = 2.4e-3 * 8.0 + 1.5e-3 * (t - 8.0);
+      }
+      if (cracking) {
+        e[0] = e[1]; /* volumetric tension too: sigma_N reaches f_t */
+      }
+      rc |= drv_strain(&d, e, dt);
+    }
+    memcpy(out[k], d.sig, sizeof(d.sig));
+  }
+  if (st != NULL) {
+    *st = d.st;
+  }
+  if (cracking) {
+    rc |= !(d.s.damage > 0.2);
+  }
+  drv_free(&d);
+  return rc;
+}
+
+static double max_rel_diff(double a[NSAMP][4], double b[NSAMP][4]) {
+  double scale = 0.0, diff = 0.0;
+  int k, c;
+  for (k = 0; k < NSAMP; k++) {
+    for (c = 0; c < 4; c++) {
+      scale = fmax(scale, fabs(b[k][c]));
+      diff = fmax(diff, fabs(a[k][c] - b[k][c]));
+    }
+  }
+  return diff / scale;
+}
+
+static void test_agreement(int cracking) {
+  ldpmp_material m;
+  static double ref[NSAMP][4], cv[NSAMP][4], ex[3][NSAMP][4];
+  double err[3], ecv, r1, r2;
+  int i, rc;
+  ldpmp_facet_stats st;
+  eyring_chain(&m, cracking);
+  ldpmp_material_finalize(&m, NULL);
+  rc = history(&m, 1, 1e-11, 0.5, cracking, ref, NULL);
+  rc |= history(&m, 1, 1e-6, 0.5, cracking, cv, &st);
+  for (i = 0; i < 3; i++) {
+    rc |= history(&m, 0, 0, 0.01 / (1 << i), cracking, ex[i], NULL);
+    err[i] = max_rel_diff(ex[i], ref);
+  }
+  ecv = max_rel_diff(cv, ref);
+  r1 = err[0] / err[1];
+  r2 = err[1] / err[2];
+  tap_ok(rc == 0, "%s history runs (damage reached when cracking)",
+         cracking ? "cracking" : "Eyring ramp-and-hold");
+  tap_ok(ecv < 1e-4, "%s: cvode rtol 1e-6 agrees with cvode rtol 1e-11 to %.2g "
+                     "(%ld steps, %ld rhs, %ld jac)",
+         cracking ? "cracking" : "viscoelastic", ecv, st.steps, st.rhs_evals,
+         st.jac_evals);
+  tap_ok(err[2] < 2e-3, "%s: explicit dt = 2.5 ms agrees with cvode to %.2g",
+         cracking ? "cracking" : "viscoelastic", err[2]);
+  tap_ok(r1 > 1.7 && r1 < 2.3 && r2 > 1.7 && r2 < 2.3,
+         "%s: explicit converges at first order: error ratios %.3f, %.3f as dt "
+         "halves (errors %.3g %.3g %.3g)",
+         cracking ? "cracking" : "viscoelastic", r1, r2, err[0], err[1], err[2]);
+}
+
+static void test_api(void) {
+  ldpmp_material m;
+  ldpmp_facet_integrator *w = NULL;
+  ldpmp_facet_state s0, s1, keep;
+  double e0[4] = {0, 0, 0, 0}, e1[4] = {1e-3, 3e-3, 1e-3, 0}, sig[4], tan[16];
+  int k;
+  eyring_chain(&m, 1);
+  ldpmp_material_finalize(&m, NULL);
+  for (k = 0; k < 2; k++) {
+    ldpmp_facet_integrator_create(&m, (ldpmp_integrator_kind)k, NULL, &w);
+    ldpmp_facet_state_init(&m, &s0);
+    ldpmp_facet_advance(w, 1e-4, e0, e1, 0.1, &s0, &s1, sig, tan, NULL);
+    keep = s1;
+    ldpmp_facet_advance(w, 1e-4, e1, e0, 0.1, &s1, &s0, sig, tan, NULL);
+    ldpmp_facet_advance(w, 1e-4, e1, e0, 0.1, &s1, &s0, sig, tan, NULL);
+    tap_ok(memcmp(&keep, &s1, sizeof(keep)) == 0,
+           "%s: advance never modifies old", k ? "cvode" : "explicit");
+    {
+      double bad[4] = {NAN, 0, 0, 0};
+      int rc = ldpmp_facet_advance(w, 1e-4, e1, bad, 0.1, &s1, &s0, sig, tan, NULL);
+      tap_ok(rc == LDPMP_ENUMERIC && strstr(ldpmp_error_message(), "strain") != NULL,
+             "%s: NaN strain gives LDPMP_ENUMERIC (%s)", k ? "cvode" : "explicit",
+             ldpmp_error_message());
+    }
+    ldpmp_facet_integrator_destroy(&w);
+    tap_ok(w == NULL, "destroy sets the handle to NULL");
+  }
+  /* shift factor overflow is a recoverable error with context, not a crash */
+  ldpmp_facet_integrator_create(&m, LDPMP_INTEGRATOR_EXPLICIT, NULL, &w);
+  ldpmp_facet_state_init(&m, &s0);
+  s0.sig_mu[0][1] = 800 * m.sigma_D0;
+  {
+    int rc = ldpmp_facet_advance(w, 1e-4, e0, e0, 0.1, &s0, &s1, sig, tan, NULL);
+    tap_ok(rc == LDPMP_ENUMERIC, "shift-factor overflow reported: %s",
+           ldpmp_error_message());
+  }
+  ldpmp_facet_integrator_destroy(&w);
+}
+
+int main(void) {
+  tap_plan(2 + 4 + 4 + 7);
+  test_jacobian();
+  test_agreement(0);
+  test_agreement(1);
+  test_api();
+  return tap_done();
+}
