@@ -1,1 +1,42 @@
-## verification: build fragment
+## verification: build fragment (owned by the verification module).
+## The studies live in verification/NN-name/ (meta, README.md, a C driver
+## and/or study.sh, plot.py); verification/run.sh runs them and writes the
+## report. `make verify` runs all studies and rewrites docs/verification/;
+## `make verify-quick` (CI) runs the quick subset and writes its report
+## into the build tree. Both exit nonzero if a study fails.
+
+ldpmp_SOURCES += src/cli/cmd_verify.c
+
+verify_drivers = \
+	verification/01-linear-chain/driver
+
+# Built by `make` too (small programs) so that a broken driver is noticed
+# at once; never installed.
+noinst_PROGRAMS = $(verify_drivers)
+
+verification_01_linear_chain_driver_SOURCES = \
+	verification/01-linear-chain/driver.c verification/common/vcommon.h
+verification_01_linear_chain_driver_LDADD = libldpmp.la $(LDPMP_DEPS_LIBS)
+
+VERIFY_ENV = LDPMP='$(abs_top_builddir)/ldpmp' PYTHON_VTK='$(PYTHON_VTK)' \
+	VERIFY_BINDIR='$(abs_top_builddir)/verification' \
+	VERIFY_BUILDDIR='$(abs_top_builddir)'
+
+verify: ldpmp $(verify_drivers)
+	$(VERIFY_ENV) $(SHELL) $(srcdir)/verification/run.sh $(VERIFY_ARGS)
+
+verify-quick: ldpmp $(verify_drivers)
+	$(VERIFY_ENV) $(SHELL) $(srcdir)/verification/run.sh --quick $(VERIFY_ARGS)
+
+.PHONY: verify verify-quick
+
+TESTS += tests/test_verify_cli.sh
+EXTRA_DIST += tests/test_verify_cli.sh verification/run.sh \
+	verification/common/vplot.py \
+	verification/01-linear-chain/meta verification/01-linear-chain/README.md \
+	verification/01-linear-chain/plot.py
+
+clean-local: clean-verify
+clean-verify:
+	-rm -rf verification/out
+.PHONY: clean-verify

@@ -1,0 +1,212 @@
+#!/bin/sh
+# ldpmp verification runner.
+#
+#   run.sh [--quick] [--list] [NAME...]
+#
+# Runs each study folder verification/NN-name/ (all of them, the quick subset
+# with --quick, or the NAMEs given: "01", "01-linear-chain" or "linear-chain"),
+# prints ONE line per study that starts at column 0 with "PASS " or "FAIL ",
+# and writes the report (README.md with a table of the studies, every check
+# with its measured value and tolerance, each study's source of expectation
+# and tolerance justification, and the figures embedded).
+#
+# A study folder holds: meta (title=..., quick=yes|no), README.md
+# (expectation, its source, tolerance justification), and either
+#   - a C driver (built by make as $VERIFY_BINDIR/NN-name/driver) run as
+#     "driver OUTDIR [--quick]", then plot.py OUTDIR FIGDIR PREFIX, or
+#   - study.sh, run with the same environment (see below).
+# A driver prints "CHECK|what|measured|tolerance|PASS|FAIL" lines; a study
+# passes when it ran (exit 0 or 1 = checks evaluated), printed at least one
+# CHECK line and none of them failed.
+#
+# Environment: LDPMP (the ldpmp binary), PYTHON_VTK (python with
+# matplotlib), VERIFY_BINDIR (where the drivers are built), VERIFY_BUILDDIR
+# (a configured build tree: missing drivers are built there with make),
+# VERIFY_OUTDIR (work files; default $VERIFY_BINDIR/out),
+# VERIFY_REPORTDIR (default: docs/verification of the source tree for a full
+# run, $VERIFY_OUTDIR/report for --quick or a selection, so a partial run
+# never overwrites the committed report).
+#
+# Exit status: 0 all studies passed, 1 some failed, 2 bad usage or unknown
+# study name.
+set -u
+here=$(cd "$(dirname "$0")" && pwd)
+top=$(cd "$here/.." && pwd)
+quick=0
+list=0
+names=""
+for a in "$@"; do
+  case "$a" in
+    --quick) quick=1 ;;
+    --list) list=1 ;;
+    -h|--help) sed -n '2,/^set -u/p' "$0" | sed '$d' | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -*) echo "run.sh: unknown option '$a'" >&2; exit 2 ;;
+    *) names="$names $a" ;;
+  esac
+done
+
+all_studies() {
+  for d in "$here"/[0-9][0-9]-*/; do
+    [ -f "$d/meta" ] && basename "$d"
+  done
+}
+meta() { # meta STUDY KEY
+  sed -n "s/^$2=//p" "$here/$1/meta" | head -n 1
+}
+
+if [ $list -eq 1 ]; then
+  for s in $(all_studies); do
+    printf '%-34s quick=%-3s %s\n' "$s" "$(meta "$s" quick)" "$(meta "$s" title)"
+  done
+  exit 0
+fi
+
+selected=""
+if [ -n "$names" ]; then
+  for n in $names; do
+    match=""
+    for s in $(all_studies); do
+      case "$s" in
+        "$n"|"$n"-*|[0-9][0-9]-"$n") match="$s" ;;
+      esac
+    done
+    if [ -z "$match" ]; then
+      echo "run.sh: unknown study '$n' (known: $(all_studies | tr '\n' ' '))" >&2
+      exit 2
+    fi
+    selected="$selected $match"
+  done
+else
+  for s in $(all_studies); do
+    if [ $quick -eq 0 ] || [ "$(meta "$s" quick)" = yes ]; then
+      selected="$selected $s"
+    fi
+  done
+fi
+
+: "${LDPMP:=ldpmp}"
+: "${PYTHON_VTK:=python3}"
+: "${VERIFY_BINDIR:=$top/verification}"
+: "${VERIFY_OUTDIR:=$VERIFY_BINDIR/out}"
+if [ -z "${VERIFY_REPORTDIR:-}" ]; then
+  if [ $quick -eq 0 ] && [ -z "$names" ]; then
+    VERIFY_REPORTDIR=$top/docs/verification
+  else
+    VERIFY_REPORTDIR=$VERIFY_OUTDIR/report
+  fi
+fi
+export LDPMP PYTHON_VTK VERIFY_BINDIR VERIFY_OUTDIR VERIFY_REPORTDIR
+mkdir -p "$VERIFY_OUTDIR" "$VERIFY_REPORTDIR" || exit 1
+results=$VERIFY_OUTDIR/results.txt
+: > "$results"
+
+npass=0
+nfail=0
+for s in $selected; do
+  src=$here/$s
+  out=$VERIFY_OUTDIR/$s
+  rm -rf "$out"
+  mkdir -p "$out"
+  log=$out/driver.log
+  rm -f "$VERIFY_REPORTDIR/$s"-*.png
+  qarg=""
+  [ $quick -eq 1 ] && qarg=--quick
+  t0=$(date +%s)
+  rc=0
+  if [ -f "$src/study.sh" ]; then
+    STUDY=$s STUDY_SRC=$src STUDY_OUT=$out STUDY_FIGDIR=$VERIFY_REPORTDIR \
+      STUDY_QUICK=$quick STUDY_DRIVER=$VERIFY_BINDIR/$s/driver \
+      sh "$src/study.sh" > "$log" 2> "$out/driver.err" || rc=$?
+  else
+    drv=$VERIFY_BINDIR/$s/driver
+    if [ ! -x "$drv" ] && [ -n "${VERIFY_BUILDDIR:-}" ] && [ -f "$VERIFY_BUILDDIR/Makefile" ]; then
+      make -s -C "$VERIFY_BUILDDIR" "verification/$s/driver" >> "$out/driver.err" 2>&1
+    fi
+    if [ -x "$drv" ]; then
+      "$drv" "$out" $qarg > "$log" 2> "$out/driver.err" || rc=$?
+    else
+      echo "CHECK|driver built ($drv)|missing|built|FAIL" > "$log"
+      rc=2
+    fi
+    if [ -f "$src/plot.py" ] && [ $rc -le 1 ]; then
+      "$PYTHON_VTK" "$src/plot.py" "$out" "$VERIFY_REPORTDIR" "$s" \
+        >> "$out/plot.log" 2>&1 || echo "NOTE|plot script failed (see $out/plot.log)" >> "$log"
+    fi
+  fi
+  t1=$(date +%s)
+  nchk=$(grep -c '^CHECK|' "$log")
+  nbad=$(grep '^CHECK|' "$log" | grep -vc '|PASS$')
+  secs=$((t1 - t0))
+  if [ "$nchk" -gt 0 ] && [ "$nbad" -eq 0 ] && [ $rc -le 1 ]; then
+    verdict=PASS
+    npass=$((npass + 1))
+    detail="$nchk/$nchk checks within tolerance"
+  else
+    verdict=FAIL
+    nfail=$((nfail + 1))
+    first=$(grep '^CHECK|' "$log" | grep -v '|PASS$' | head -n 1 |
+            awk -F'|' '{printf "%s: %s (tolerance %s)", $2, $3, $4}')
+    [ -z "$first" ] && first="driver printed no checks (exit $rc; see $out/driver.err)"
+    detail="$((nchk - nbad))/$nchk checks within tolerance; first failure: $first"
+  fi
+  echo "$verdict $s: $detail [${secs} s]"
+  printf '%s\t%s\t%s\t%s\t%s\n' "$s" "$verdict" "$((nchk - nbad))" "$nchk" "$secs" >> "$results"
+done
+
+# ------------------------------------------------------------------ report
+report=$VERIFY_REPORTDIR/README.md
+rev=$(git -C "$top" rev-parse --short HEAD 2>/dev/null || echo unknown)
+mode=full
+[ $quick -eq 1 ] && mode=quick
+[ -n "$names" ] && mode="selection:$names"
+{
+  echo "# ldpmp verification report"
+  echo
+  echo "Generated by \`verification/run.sh\` (\`make verify\` / \`ldpmp verify\`) on"
+  echo "$(date -u '+%Y-%m-%d %H:%M UTC'), source revision \`$rev\`, mode: $mode."
+  echo "$npass of $((npass + nfail)) studies passed, $nfail failed."
+  echo "Each study states the expected result, where that expectation comes"
+  echo "from (closed form, an independent integrator, the paper) and why its"
+  echo "tolerance is what it is; tolerances were fixed before the measurements"
+  echo "and a study that fails stays here as FAIL with its figures."
+  echo
+  echo "| Study | Result | Checks within tolerance | Time (s) |"
+  echo "|---|---|---|---|"
+  while IFS="$(printf '\t')" read -r s v np nc sec; do
+    echo "| [$s](#$s) $(meta "$s" title) | **$v** | $np / $nc | $sec |"
+  done < "$results"
+  while IFS="$(printf '\t')" read -r s v np nc sec; do
+    echo
+    echo "<a id=\"$s\"></a>"
+    echo "## $s: $(meta "$s" title) — $v"
+    echo
+    # the study's README without its first heading line
+    sed '1{/^#/d}' "$here/$s/README.md" | sed 's/^## /### /'
+    echo
+    echo "#### Checks"
+    echo
+    echo "| Check | Measured | Tolerance | Result |"
+    echo "|---|---|---|---|"
+    grep '^CHECK|' "$VERIFY_OUTDIR/$s/driver.log" |
+      awk -F'|' '{printf "| %s | %s | %s | %s |\n", $2, $3, $4, $5}'
+    if grep -q '^NOTE|' "$VERIFY_OUTDIR/$s/driver.log"; then
+      echo
+      echo "#### Measured notes"
+      echo
+      grep '^NOTE|' "$VERIFY_OUTDIR/$s/driver.log" | sed 's/^NOTE|/- /'
+    fi
+    figs=$(cd "$VERIFY_REPORTDIR" && ls "$s"-*.png 2>/dev/null)
+    echo
+    if [ -n "$figs" ]; then
+      echo "#### Figures"
+      for f in $figs; do
+        echo
+        echo "![$f]($f)"
+      done
+    else
+      echo "(no figure was produced: see the plot log in the build tree)"
+    fi
+  done < "$results"
+} > "$report.tmp" && mv "$report.tmp" "$report"
+echo "verification: $npass passed, $nfail failed; report: $report"
+[ $nfail -eq 0 ]
