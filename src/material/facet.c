@@ -1,6 +1,7 @@
 /* The LDPM-P facet law: model functions shared by both integrators, the
  * explicit exponential scheme of Eqs. 13-17, and the return to the
  * boundaries (Eqs. 25-37). SI units. See docs/formulation.md "Facet law". */
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -213,6 +214,7 @@ static double wmax_of(double d, double aN, double aT, double wN0, double wT0,
 static int solve_damage(double S, double B, double wf, double aN, double aT,
                         double wN0, double wT0, double d_old, double *d_out) {
   double lo = d_old, hi = 1.0, d = d_old, h, dh, dw, w, ex;
+  const double tol = 1e-13 * fmax(B, 1.0);
   int it;
   w = wmax_of(d, aN, aT, wN0, wT0, &dw);
   h = (1.0 - d) * S - B * exp(-w / wf);
@@ -225,25 +227,28 @@ static int solve_damage(double S, double B, double wf, double aN, double aT,
     w = wmax_of(d, aN, aT, wN0, wT0, &dw);
     ex = exp(-w / wf);
     h = (1.0 - d) * S - B * ex;
-    if (fabs(h) <= 1e-13 * S) {
-      break;
+    if (fabs(h) <= tol) {
+      *d_out = d;
+      return 1;
     }
     if (h > 0.0) {
       lo = d;
     } else {
       hi = d;
     }
+    if (hi - lo <= 4.0 * DBL_EPSILON * hi) {
+      break;
+    }
     dh = -S + B * ex * dw / wf;
     dn = (dh < 0.0) ? d - h / dh : 0.5 * (lo + hi);
     if (!(dn > lo && dn < hi)) {
       dn = 0.5 * (lo + hi);
     }
-    if (hi - lo < 1e-15) {
-      break;
-    }
     d = dn;
   }
-  *d_out = d;
+  /* bracket collapsed at the resolution of d: take the side on or inside
+   * the boundary (h <= 0), so the stress never exceeds it */
+  *d_out = hi;
   return 1;
 }
 

@@ -18,3 +18,8 @@ check_PROGRAMS += tests/test_material_integrators
 tests_test_material_integrators_SOURCES = tests/test_material_integrators.c tests/material_util.h
 tests_test_material_integrators_LDADD = libldpmp.la $(LDPMP_DEPS_LIBS)
 TESTS += tests/test_material_integrators
+
+ldpmp_SOURCES += src/cli/cmd_facet.c src/cli/input_material.c src/cli/input_material.h
+
+TESTS += tests/test_facet_cli.sh
+EXTRA_DIST += tests/test_facet_cli.sh examples/facet

@@ -1,0 +1,216 @@
+/* Input schema and reader of the `material` group. SI units. */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "cli/input_material.h"
+
+static const ldpmp_key chain_unit_keys[] = {
+    {.name = "E", .type = LDPMP_KEY_REAL, .unit = "Pa", .required = 1,
+     .doc = "deviatoric modulus E_D,mu of the unit (2 G_i of a shear "
+            "spectrum)",
+     .range = "(0, inf)"},
+    {.name = "theta", .type = LDPMP_KEY_REAL, .unit = "s", .required = 1,
+     .doc = "relaxation time theta_mu (eta_0,mu / E_D,mu)", .range = "(0, inf)"},
+    {.name = NULL}};
+
+static const ldpmp_key leonov_keys[] = {
+    {.name = "chain", .type = LDPMP_KEY_LIST,
+     .doc = "Maxwell units {E, theta} of the generalized Leonov chain "
+            "(Eqs. 10-11)",
+     .children = chain_unit_keys, .min_count = 0, .max_count = LDPMP_CHAIN_MAX},
+    {.name = "E_long", .type = LDPMP_KEY_REAL, .unit = "Pa",
+     .doc = "long-term (rubbery) unit of infinite relaxation time; default: "
+            "E/(1+nu) minus the chain moduli",
+     .range = "[0, inf)"},
+    {.name = "sigma_D0", .type = LDPMP_KEY_REAL, .unit = "Pa",
+     .doc = "characteristic deviatoric stress of Eq. 12; absent (and no "
+            "activation_volume): linear viscoelastic",
+     .range = "(0, inf)"},
+    {.name = "temperature", .type = LDPMP_KEY_REAL, .unit = "K",
+     .doc = "temperature T for sigma_D0 = k T / V", .def = "296",
+     .range = "(0, inf)"},
+    {.name = "activation_volume", .type = LDPMP_KEY_REAL, .unit = "m^3",
+     .doc = "activation volume V: sigma_D0 = k T / V (instead of sigma_D0)",
+     .range = "(0, inf)"},
+    {.name = NULL}};
+
+static const ldpmp_key fracture_keys[] = {
+    {.name = "f_t", .type = LDPMP_KEY_REAL, .unit = "Pa",
+     .doc = "tensile strength (required when fracture is given)",
+     .range = "(0, inf)"},
+    {.name = "f_s", .type = LDPMP_KEY_REAL, .unit = "Pa",
+     .doc = "shear strength, >= 2 mu0 f_t (required)", .range = "(0, inf)"},
+    {.name = "G_ft", .type = LDPMP_KEY_REAL, .unit = "J/m^2",
+     .doc = "tensile fracture energy (required)", .range = "(0, inf)"},
+    {.name = "G_fs", .type = LDPMP_KEY_REAL, .unit = "J/m^2",
+     .doc = "shear fracture energy (required)", .range = "(0, inf)"},
+    {.name = "mu0", .type = LDPMP_KEY_REAL, .unit = "1",
+     .doc = "friction coefficient mu_0 (required)", .range = "[0, inf)"},
+    {.name = "n_t", .type = LDPMP_KEY_REAL, .unit = "1",
+     .doc = "softening-transition exponent of Eq. 27", .def = "0.2",
+     .range = "[0, inf)"},
+    {.name = "friction", .type = LDPMP_KEY_ENUM,
+     .doc = "frictional strength law: exponential (Eq. 36, needs "
+            "compaction.f_Nc0) or linear (Eq. 37)",
+     .def = "exponential", .choices = "exponential|linear"},
+    {.name = NULL}};
+
+static const ldpmp_key compaction_keys[] = {
+    {.name = "enabled", .type = LDPMP_KEY_BOOL,
+     .doc = "apply the compaction boundary (false: only f_Nc0 is used, by "
+            "Eq. 36)",
+     .def = "true"},
+    {.name = "f_Nc0", .type = LDPMP_KEY_REAL, .unit = "Pa",
+     .doc = "compaction onset stress (required when compaction is given)",
+     .range = "(0, inf)"},
+    {.name = "H_c0", .type = LDPMP_KEY_REAL, .unit = "Pa",
+     .doc = "initial hardening modulus (required when enabled)",
+     .range = "(0, inf)"},
+    {.name = "eps_Ncf", .type = LDPMP_KEY_REAL, .unit = "1",
+     .doc = "asymptotic (lock) strain, > f_Nc0/E_V (required when enabled)",
+     .range = "(0, 1)"},
+    {.name = NULL}};
+
+const ldpmp_key ldpmp_schema_material[] = {
+    {.name = "split", .type = LDPMP_KEY_ENUM,
+     .doc = "volumetric-deviatoric split (the paper) or the classical LDPM "
+            "normal-shear split (alpha given, nu <= 0.25)",
+     .def = "vd", .choices = "vd|classical"},
+    {.name = "E", .type = LDPMP_KEY_REAL, .unit = "Pa", .required = 1,
+     .doc = "Young's modulus (classical split: normal facet modulus E0)",
+     .range = "(0, inf)"},
+    {.name = "nu", .type = LDPMP_KEY_REAL, .unit = "1",
+     .doc = "Poisson ratio (vd split)", .def = "0.35", .range = "(-1, 0.5)"},
+    {.name = "alpha", .type = LDPMP_KEY_REAL, .unit = "1",
+     .doc = "classical split only: shear/normal stiffness ratio",
+     .def = "0.25", .range = "(0, 1]"},
+    {.name = "leonov", .type = LDPMP_KEY_GROUP,
+     .doc = "viscoelastic deviatoric chain; absent: elastic", .children = leonov_keys},
+    {.name = "fracture", .type = LDPMP_KEY_GROUP,
+     .doc = "fracture and friction (Eqs. 25-37); absent: no fracture",
+     .children = fracture_keys},
+    {.name = "compaction", .type = LDPMP_KEY_GROUP,
+     .doc = "pore collapse / compaction (Eq. 34); absent: none",
+     .children = compaction_keys},
+    {.name = NULL}};
+
+const ldpmp_key ldpmp_schema_integrator[] = {LDPMP_SCHEMA_INTEGRATOR_KEYS,
+                                             {.name = NULL}};
+
+static const char *join(char *buf, size_t size, const char *prefix,
+                        const char *key) {
+  int n = snprintf(buf, size, "%s.%s", prefix, key);
+  if (n < 0 || (size_t)n >= size) {
+    buf[size - 1] = '\0'; /* key paths are short; truncation is harmless */
+  }
+  return buf;
+}
+
+static int need(const ldpmp_input *in, const char *prefix, const char *key,
+                const char *why, double *out) {
+  char p[256];
+  join(p, sizeof p, prefix, key);
+  if (!ldpmp_input_has(in, p)) {
+    return ldpmp_input_error(in, p, "missing required key (%s)", why);
+  }
+  *out = ldpmp_input_real(in, p);
+  return LDPMP_SUCCESS;
+}
+
+int ldpmp_cli_read_material(const ldpmp_input *in, const char *prefix,
+                            ldpmp_material *m) {
+  char p[256], q[256];
+  const char *bad = NULL;
+  size_t i, n;
+  int rc;
+  ldpmp_material_defaults(m);
+  m->split = ldpmp_input_enum(in, join(p, sizeof p, prefix, "split")) == 1
+                 ? LDPMP_SPLIT_CLASSICAL
+                 : LDPMP_SPLIT_VD;
+  m->E = ldpmp_input_real(in, join(p, sizeof p, prefix, "E"));
+  m->nu = ldpmp_input_real(in, join(p, sizeof p, prefix, "nu"));
+  m->alpha_classical = ldpmp_input_real(in, join(p, sizeof p, prefix, "alpha"));
+  if (m->split == LDPMP_SPLIT_VD && ldpmp_input_has(in, join(p, sizeof p, prefix, "alpha"))) {
+    return ldpmp_input_error(in, p, "alpha is given by nu in the vd split "
+                                    "(alpha = (1-2nu)/(1+nu)); set split = "
+                                    "\"classical\" or remove it");
+  }
+  if (m->split == LDPMP_SPLIT_CLASSICAL && ldpmp_input_has(in, join(p, sizeof p, prefix, "nu"))) {
+    return ldpmp_input_error(in, p, "the classical split has no nu (it follows "
+                                    "from alpha); remove it");
+  }
+
+  join(q, sizeof q, prefix, "leonov.chain");
+  n = ldpmp_input_count(in, q);
+  m->chain_count = n;
+  for (i = 0; i < n && i < LDPMP_CHAIN_MAX; i++) {
+    char unit[32];
+    snprintf(unit, sizeof unit, "[%zu].E", i);
+    m->chain[i].E_mu = ldpmp_input_real(in, join(p, sizeof p, q, unit));
+    snprintf(unit, sizeof unit, "[%zu].theta", i);
+    m->chain[i].theta_mu = ldpmp_input_real(in, join(p, sizeof p, q, unit));
+  }
+  if (ldpmp_input_has(in, join(p, sizeof p, prefix, "leonov.E_long"))) {
+    m->E_long = ldpmp_input_real(in, p);
+  }
+  if (ldpmp_input_has(in, join(p, sizeof p, prefix, "leonov.sigma_D0"))) {
+    m->sigma_D0 = ldpmp_input_real(in, p);
+  }
+  m->temperature = ldpmp_input_real(in, join(p, sizeof p, prefix, "leonov.temperature"));
+  if (ldpmp_input_has(in, join(p, sizeof p, prefix, "leonov.activation_volume"))) {
+    m->activation_volume = ldpmp_input_real(in, p);
+  }
+
+  join(q, sizeof q, prefix, "fracture");
+  if (ldpmp_input_has(in, q)) {
+    m->fracture = 1;
+    LDPMP_CHECK(need(in, q, "f_t", "tensile strength, Pa", &m->f_t));
+    LDPMP_CHECK(need(in, q, "f_s", "shear strength, Pa", &m->f_s));
+    LDPMP_CHECK(need(in, q, "G_ft", "tensile fracture energy, J/m^2", &m->G_ft));
+    LDPMP_CHECK(need(in, q, "G_fs", "shear fracture energy, J/m^2", &m->G_fs));
+    LDPMP_CHECK(need(in, q, "mu0", "friction coefficient", &m->mu0));
+    m->n_t = ldpmp_input_real(in, join(p, sizeof p, q, "n_t"));
+    m->friction = ldpmp_input_enum(in, join(p, sizeof p, q, "friction")) == 1
+                      ? LDPMP_FRICTION_LINEAR
+                      : LDPMP_FRICTION_EXPONENTIAL;
+  }
+  join(q, sizeof q, prefix, "compaction");
+  if (ldpmp_input_has(in, q)) {
+    LDPMP_CHECK(need(in, q, "f_Nc0", "compaction onset stress, Pa", &m->f_Nc0));
+    m->compaction = ldpmp_input_bool(in, join(p, sizeof p, q, "enabled"));
+    if (m->compaction) {
+      LDPMP_CHECK(need(in, q, "H_c0", "hardening modulus, Pa", &m->H_c0));
+      LDPMP_CHECK(need(in, q, "eps_Ncf", "lock strain", &m->eps_Ncf));
+    }
+  } else if (m->fracture && m->friction == LDPMP_FRICTION_EXPONENTIAL) {
+    return ldpmp_input_error(in, join(p, sizeof p, prefix, "compaction.f_Nc0"),
+                             "missing required key (the exponential friction "
+                             "law, Eq. 36, needs f_Nc0; give compaction = { "
+                             "f_Nc0 = ...; enabled = false; } or friction = "
+                             "\"linear\")");
+  }
+
+  rc = ldpmp_material_finalize(m, &bad);
+  if (rc != LDPMP_SUCCESS) {
+    char msg[512];
+    snprintf(msg, sizeof msg, "%s", ldpmp_error_message());
+    /* "material.fracture.f_s" exists as a key or its parent group does */
+    return ldpmp_input_error(in, join(p, sizeof p, prefix, bad ? bad : ""), "%s",
+                             msg);
+  }
+  return LDPMP_SUCCESS;
+}
+
+int ldpmp_cli_read_integrator(const ldpmp_input *in, const char *prefix,
+                              ldpmp_integrator_kind *kind,
+                              ldpmp_integrator_options *opt) {
+  char p[256];
+  ldpmp_integrator_options_defaults(opt);
+  *kind = ldpmp_input_enum(in, join(p, sizeof p, prefix, "facet_integrator")) == 1
+              ? LDPMP_INTEGRATOR_CVODE
+              : LDPMP_INTEGRATOR_EXPLICIT;
+  opt->rtol = ldpmp_input_real(in, join(p, sizeof p, prefix, "rtol"));
+  opt->atol = ldpmp_input_real(in, join(p, sizeof p, prefix, "atol"));
+  return LDPMP_SUCCESS;
+}

@@ -1,0 +1,41 @@
+/* Input schema and reader of the `material` group (and the facet
+ * integrator keys of `solver`), shared by `ldpmp facet` and `ldpmp run`. */
+#ifndef LDPMP_CLI_INPUT_MATERIAL_H
+#define LDPMP_CLI_INPUT_MATERIAL_H
+
+#include "ldpmp/input.h"
+#include "ldpmp/material.h"
+
+/** Children of the top-level `material` group. */
+extern const ldpmp_key ldpmp_schema_material[];
+/** Facet-integrator keys for a `solver` group: facet_integrator, rtol, atol
+ *  (append to a solver schema or use via LDPMP_SCHEMA_INTEGRATOR_KEYS). */
+extern const ldpmp_key ldpmp_schema_integrator[];
+
+#define LDPMP_SCHEMA_INTEGRATOR_KEYS                                          \
+  {.name = "facet_integrator", .type = LDPMP_KEY_ENUM, .unit = NULL,          \
+   .doc = "facet integrator: the paper's explicit exponential scheme "        \
+          "(Eqs. 13-17) or CVODE (BDF, adaptive)",                            \
+   .def = "explicit", .choices = "explicit|cvode"},                           \
+  {.name = "rtol", .type = LDPMP_KEY_REAL, .unit = "1",                       \
+   .doc = "CVODE relative tolerance", .def = "1e-6", .range = "(0, 0.1]"},    \
+  {.name = "atol", .type = LDPMP_KEY_REAL, .unit = "Pa",                      \
+   .doc = "CVODE absolute tolerance on Maxwell-unit stresses",                \
+   .def = "1e-3", .range = "(0, inf)"}
+
+/**
+ * Fill @p m from the group at @p prefix (normally "material") of a
+ * validated input and finalize it. Errors (including cross-field checks of
+ * ldpmp_material_finalize) are reported as "FILE:LINE: material.KEY: ..."
+ * with LDPMP_EINPUT.
+ */
+int ldpmp_cli_read_material(const ldpmp_input *in, const char *prefix,
+                            ldpmp_material *m);
+
+/** Read facet_integrator / rtol / atol of the group at @p prefix
+ *  (normally "solver") declared with LDPMP_SCHEMA_INTEGRATOR_KEYS. */
+int ldpmp_cli_read_integrator(const ldpmp_input *in, const char *prefix,
+                              ldpmp_integrator_kind *kind,
+                              ldpmp_integrator_options *opt);
+
+#endif

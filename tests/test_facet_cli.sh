@@ -1,0 +1,87 @@
+#!/bin/sh
+# ldpmp facet: input errors give exit 2 with the key path before any output;
+# the examples run; a failed step is exit 1 with its context. Prints TAP.
+n=0; failed=0
+ok() { n=$((n+1)); if [ "$1" -eq 0 ]; then echo "ok $n - $2"; else echo "not ok $n - $2"; failed=$((failed+1)); fi; }
+: "${LDPMP:?LDPMP must point to the ldpmp binary}"
+: "${top_srcdir:=$(cd "$(dirname "$0")/.." && pwd)}"
+tmp=$(mktemp -d "${TMPDIR:-/tmp}/facet_cli.XXXXXX") || exit 1
+trap 'rm -rf "$tmp"' EXIT
+
+good_material='E = 3e9; nu = 0.35;
+  fracture = { f_t = 60e6; f_s = 90e6; G_ft = 200.0; G_fs = 1000.0; mu0 = 0.2; };
+  compaction = { f_Nc0 = 150e6; H_c0 = 3e8; eps_Ncf = 0.2; };'
+good_history='history = ( { duration = 1.0; steps = 10; eps_N = 1e-3; } );'
+
+# bad MATERIAL_TEXT HISTORY_TEXT KEY_PATH DESCRIPTION
+bad() {
+  cat > "$tmp/in.cfg" <<EOC
+material = { $1 };
+$2
+EOC
+  rm -f "$tmp/out.csv"
+  "$LDPMP" facet -o "$tmp/out.csv" "$tmp/in.cfg" >/dev/null 2>"$tmp/err"; rc=$?
+  [ $rc -eq 2 ] && grep -q "in.cfg:[0-9]*: $3" "$tmp/err" && [ ! -e "$tmp/out.csv" ]
+  ok $? "$4: exit 2, message names $3, no output ($(head -c 160 "$tmp/err" | tr '\n' ' '))"
+}
+
+bad 'E = 3e9; nu = 0.5;' "$good_history" 'material.nu' 'nu = 0.5'
+bad 'E = -3e9; nu = 0.3;' "$good_history" 'material.E' 'negative E'
+bad 'E = 3e9; nu = 0.35; fracture = { f_t = 60e6; f_s = 20e6; G_ft = 200.0; G_fs = 1000.0; mu0 = 0.2; friction = "linear"; };' \
+    "$good_history" 'material.fracture.f_s' 'f_s < 2 mu0 f_t'
+bad 'E = 3e9; nu = 0.35; fracture = { f_s = 90e6; G_ft = 200.0; G_fs = 1000.0; mu0 = 0.2; friction = "linear"; };' \
+    "$good_history" 'material.fracture.f_t' 'missing f_t'
+bad 'E = 3e9; nu = 0.35; fracture = { f_t = 60e6; f_s = 90e6; G_ft = 0.0; G_fs = 1000.0; mu0 = 0.2; friction = "linear"; };' \
+    "$good_history" 'material.fracture.G_ft' 'zero G_ft'
+bad 'E = 3e9; nu = 0.35; fracture = { f_t = 60e6; f_s = 90e6; G_ft = 200.0; G_fs = 1000.0; mu0 = 0.2; };' \
+    "$good_history" 'material.compaction.f_Nc0' 'exponential friction without f_Nc0'
+bad 'E = 3e9; nu = 0.35; leonov = { chain = ( { E = 1e9; theta = 1.0; }, { E = 1e9; theta = 0.0; } ); };' \
+    "$good_history" 'material.leonov.chain.\[1\].theta' 'zero relaxation time'
+bad 'E = 3e9; nu = 0.35; leonov = { chain = ( { E = 2e9; theta = 1.0; }, { E = 1e9; theta = 5.0; } ); };' \
+    "$good_history" 'material.leonov.chain' 'chain moduli above E_D'
+bad 'E = 3e9; nu = 0.35; leonov = { chain = ( { E = 1e9; theta = 1.0; } ); E_long = 1e9; };' \
+    "$good_history" 'material.leonov.E_long' 'chain + E_long != E_D'
+bad 'E = 3e9; nu = 0.35; leonov = { sigma_D0 = 2e6; activation_volume = 2e-27; };' \
+    "$good_history" 'material.leonov.sigma_D0' 'sigma_D0 and activation volume'
+bad 'E = 3e9; nu = 0.35; compaction = { f_Nc0 = 150e6; H_c0 = 3e8; eps_Ncf = 0.01; };' \
+    "$good_history" 'material.compaction.eps_Ncf' 'eps_Ncf below eps_Nc0'
+bad 'E = 3e9; nu = 0.35; alpha = 0.3;' "$good_history" 'material.alpha' 'alpha in the vd split'
+bad 'E = 3e9; nu = 0.35; frcture = { };' "$good_history" 'material.frcture' 'misspelt key'
+bad "$good_material" 'history = ( { duration = 1.0; eps_M = 1e-3; sig_M = 1e6; } );' \
+    'history.\[0\].sig_M' 'strain and stress control of one component'
+bad "$good_material" 'history = ( { duration = -1.0; eps_M = 1e-3; } );' \
+    'history.\[0\].duration' 'negative duration'
+bad "$good_material" 'history = ( );' 'history' 'empty history'
+
+# command-line overrides are checked too
+printf 'material = { %s };\n%s\n' "$good_material" "$good_history" > "$tmp/good.cfg"
+"$LDPMP" facet --integrator rk4 -o "$tmp/x.csv" "$tmp/good.cfg" >/dev/null 2>"$tmp/err"; rc=$?
+[ $rc -eq 2 ] && grep -q "integrator" "$tmp/err" && [ ! -e "$tmp/x.csv" ]; ok $? "--integrator rk4: exit 2"
+"$LDPMP" facet --dt -1 -o "$tmp/x.csv" "$tmp/good.cfg" >/dev/null 2>"$tmp/err"; rc=$?
+[ $rc -eq 2 ] && [ ! -e "$tmp/x.csv" ]; ok $? "--dt -1: exit 2"
+"$LDPMP" facet "$tmp/good.cfg" "$tmp/good.cfg" >/dev/null 2>&1; rc=$?
+[ $rc -eq 2 ]; ok $? "two input files: exit 2"
+
+# a good run: CSV header and one row per step
+"$LDPMP" facet -q --integrator cvode --rtol 1e-8 -o "$tmp/good.csv" "$tmp/good.cfg"; rc=$?
+[ $rc -eq 0 ] && head -1 "$tmp/good.csv" | grep -q '^t,eps_V,eps_N,eps_M,eps_L,sig_N,sig_M,sig_L,' &&
+  [ "$(wc -l < "$tmp/good.csv")" -eq 12 ]
+ok $? "good input: exit 0, CSV header t,eps_V,eps_N,eps_M,eps_L,sig_N,sig_M,sig_L,... and 11 rows"
+"$LDPMP" facet "$tmp/good.cfg" -o "$tmp/good2.csv" 2>"$tmp/err" >/dev/null; rc=$?
+[ $rc -eq 0 ] && grep -q "RHS evals" "$tmp/err" && grep -q "failures" "$tmp/err"; ok $? "prints integrator statistics"
+
+# a stress target above the strength: run failure (exit 1) with context
+printf 'material = { %s };\nhistory = ( { duration = 1.0; steps = 10; sig_N = 90e6; } );\n' "$good_material" > "$tmp/over.cfg"
+"$LDPMP" facet -o "$tmp/over.csv" "$tmp/over.cfg" >/dev/null 2>"$tmp/err"; rc=$?
+[ $rc -eq 1 ] && grep -q 'history.\[0\] step' "$tmp/err"; ok $? "stress beyond the strength: exit 1 naming the step ($(tail -c 200 "$tmp/err" | tr '\n' ' '))"
+
+"$LDPMP" facet --help-input | grep -q 'material.fracture.f_s'; ok $? "--help-input lists material.fracture.f_s"
+"$LDPMP" facet --help | grep -q 'Usage: ldpmp facet'; ok $? "--help"
+
+for ex in relaxation creep tension-softening shear-compression; do
+  "$LDPMP" facet -q -o "$tmp/$ex.csv" "$top_srcdir/examples/facet/$ex.cfg"; rc=$?
+  [ $rc -eq 0 ] && [ "$(wc -l < "$tmp/$ex.csv")" -gt 100 ]; ok $? "example $ex runs"
+done
+
+echo "1..$n"
+[ $failed -eq 0 ]
