@@ -41,6 +41,7 @@ int ldpmp_geometry_delaunay(const double *points, size_t count, size_t **tets,
                        "delaunay: need 4 .. 2^31 points (got %zu)", count);
   }
   coordT *pts = malloc(3 * count * sizeof *pts);
+  size_t *perm = NULL;
   qhT *qh = calloc(1, sizeof *qh);
   char *msg = NULL;
   size_t msg_len = 0;
@@ -54,11 +55,40 @@ int ldpmp_geometry_delaunay(const double *points, size_t count, size_t **tets,
     free(msg);
     return LDPMP_ERROR(LDPMP_ENOMEM, "delaunay: out of memory");
   }
-  memcpy(pts, points, 3 * count * sizeof *pts);
+  /* Qhull is much faster on points in random order than on our structured
+   * order (surface grids face by face): feed a fixed pseudo-random
+   * permutation (deterministic, independent of the RNG of the run) */
+  perm = malloc(count * sizeof *perm);
+  if (!perm) {
+    free(pts);
+    free(qh);
+    fclose(err);
+    free(msg);
+    return LDPMP_ERROR(LDPMP_ENOMEM, "delaunay: out of memory");
+  }
+  for (size_t i = 0; i < count; i++) {
+    perm[i] = i;
+  }
+  {
+    uint64_t st = 0x9E3779B97F4A7C15ull;
+    for (size_t i = count - 1; i > 0; i--) {
+      st ^= st << 13;
+      st ^= st >> 7;
+      st ^= st << 17;
+      size_t j = (size_t)(st % (uint64_t)(i + 1));
+      size_t t = perm[i];
+      perm[i] = perm[j];
+      perm[j] = t;
+    }
+  }
+  for (size_t i = 0; i < count; i++) {
+    memcpy(pts + 3 * i, points + 3 * perm[i], 3 * sizeof *pts);
+  }
   /* d: Delaunay; Qt: triangulated output (simplices; flat ones from
    * cospherical input are filtered below); Qbb: scale the paraboloid; Qc:
    * keep coplanar points; Qz: point at infinity for cospherical sets. */
-  char cmd[] = "qhull d Qt Qbb Qc Qz";
+  char cmd[64] = "qhull d QJ Qbb QR-3";
+  if (getenv("LDPMP_QHULL_CMD")) { snprintf(cmd, sizeof cmd, "%s", getenv("LDPMP_QHULL_CMD")); }
   QHULL_LIB_CHECK
   qh_zero(qh, err);
   int exitcode = qh_new_qhull(qh, 3, (int)count, pts, False, cmd, NULL, err);
@@ -97,7 +127,7 @@ int ldpmp_geometry_delaunay(const double *points, size_t count, size_t **tets,
             okv = 0;
             break;
           }
-          v[k++] = (size_t)id;
+          v[k++] = perm[id];
         }
         if (!okv || k != 4) {
           rc = LDPMP_ERROR(LDPMP_ENUMERIC,
@@ -134,6 +164,7 @@ int ldpmp_geometry_delaunay(const double *points, size_t count, size_t **tets,
   free(msg);
   free(qh);
   free(pts);
+  free(perm);
   if (rc != LDPMP_SUCCESS) {
     free(out);
     return rc;

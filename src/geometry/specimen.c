@@ -436,25 +436,20 @@ static int cylinder_surface(const ldpmp_specimen *sp, double s,
   if (nt < 8) {
     nt = 8;
   }
-  size_t nz = (size_t)ceil(H / s - 1e-9);
+  /* staggered rings, exact (no jitter): the hull of points on a ruled
+   * surface is only well shaped when the rings are planar and points do not
+   * drift in angle (jitter gave long generator-aligned slivers). Ring pitch
+   * about s sqrt(3)/2 gives near-equilateral hull triangles. */
+  size_t nz = (size_t)ceil(H / (0.8660254037844386 * s) - 1e-9);
   if (nz < 1) {
     nz = 1;
   }
   double dth = 2.0 * LDPMP_GEOM_PI / (double)nt, hz = H / (double)nz;
-  /* the two rim circles */
-  for (int e = 0; e < 2; e++) {
+  for (size_t j = 0; j <= nz; j++) {
+    double z = (j == nz) ? H : (double)j * hz;
+    double off = 0.5 * (double)(j % 2);
     for (size_t k = 0; k < nt; k++) {
-      double th = (double)k * dth;
-      LDPMP_CHECK(push(p, R + R * cos(th), R + R * sin(th), e ? H : 0.0));
-    }
-  }
-  /* lateral rings, staggered and jittered */
-  for (size_t j = 1; j < nz; j++) {
-    for (size_t k = 0; k < nt; k++) {
-      double th = ((double)k + 0.5 * (double)(j % 2) +
-                   0.5 * (ldpmp_rng_uniform(rng) - 0.5)) *
-                  dth;
-      double z = (double)j * hz + 0.5 * hz * (ldpmp_rng_uniform(rng) - 0.5);
+      double th = ((double)k + off) * dth;
       LDPMP_CHECK(push(p, R + R * cos(th), R + R * sin(th), z));
     }
   }
