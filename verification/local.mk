@@ -8,7 +8,8 @@
 ldpmp_SOURCES += src/cli/cmd_verify.c
 
 verify_drivers = \
-	verification/01-linear-chain/driver
+	verification/01-linear-chain/driver \
+	verification/02-eyring-work-precision/driver
 
 # Built by `make` too (small programs) so that a broken driver is noticed
 # at once; never installed.
@@ -17,6 +18,9 @@ noinst_PROGRAMS = $(verify_drivers)
 verification_01_linear_chain_driver_SOURCES = \
 	verification/01-linear-chain/driver.c verification/common/vcommon.h
 verification_01_linear_chain_driver_LDADD = libldpmp.la $(LDPMP_DEPS_LIBS)
+verification_02_eyring_work_precision_driver_SOURCES = \
+	verification/02-eyring-work-precision/driver.c verification/common/vcommon.h
+verification_02_eyring_work_precision_driver_LDADD = libldpmp.la $(LDPMP_DEPS_LIBS)
 
 VERIFY_ENV = LDPMP='$(abs_top_builddir)/ldpmp' PYTHON_VTK='$(PYTHON_VTK)' \
 	VERIFY_BINDIR='$(abs_top_builddir)/verification' \
@@ -34,7 +38,10 @@ TESTS += tests/test_verify_cli.sh
 EXTRA_DIST += tests/test_verify_cli.sh verification/run.sh \
 	verification/common/vplot.py \
 	verification/01-linear-chain/meta verification/01-linear-chain/README.md \
-	verification/01-linear-chain/plot.py
+	verification/01-linear-chain/plot.py \
+	verification/02-eyring-work-precision/meta \
+	verification/02-eyring-work-precision/README.md \
+	verification/02-eyring-work-precision/plot.py
 
 clean-local: clean-verify
 clean-verify:
