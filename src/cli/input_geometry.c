@@ -1,0 +1,170 @@
+/* Input schema and reader of the `specimen` and `particles` groups. */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "cli/input_geometry.h"
+
+static const ldpmp_key sieve_keys[] = {
+    {.name = "diameter", .type = LDPMP_KEY_REAL_ARRAY, .unit = "m",
+     .range = "(0, inf)", .min_count = 2,
+     .max_count = LDPMP_SIEVE_MAX,
+     .doc = "sieve sizes, strictly ascending"},
+    {.name = "passing", .type = LDPMP_KEY_REAL_ARRAY, .unit = "1",
+     .range = "[0, 1]", .min_count = 2,
+     .max_count = LDPMP_SIEVE_MAX,
+     .doc = "cumulative passing fraction by volume at each sieve size, "
+            "non-decreasing; linear between points, truncated to "
+            "[d_min, d_max]"},
+    {.name = NULL}};
+
+const ldpmp_key ldpmp_schema_specimen[] = {
+    {.name = "shape", .type = LDPMP_KEY_ENUM, .def = "box",
+     .choices = "box|cylinder|notched",
+     .doc = "box [0,Lx]x[0,Ly]x[0,Lz]; cylinder (axis z, base centre "
+            "(R,R,0)); notched prism for three-point bending (notch at x = "
+            "Lx/2 from the face y = 0, through the whole thickness z)"},
+    {.name = "size", .type = LDPMP_KEY_REAL_ARRAY, .unit = "m",
+     .range = "(0, inf)", .min_count = 3, .max_count = 3,
+     .doc = "box / notched: [Lx, Ly, Lz] (required for these shapes)"},
+    {.name = "diameter", .type = LDPMP_KEY_REAL, .unit = "m",
+     .range = "(0, inf)", .doc = "cylinder: diameter D (required)"},
+    {.name = "height", .type = LDPMP_KEY_REAL, .unit = "m",
+     .range = "(0, inf)", .doc = "cylinder: height H along z (required)"},
+    {.name = "notch_width", .type = LDPMP_KEY_REAL, .unit = "m",
+     .range = "(0, inf)", .doc = "notched: notch width along x (required)"},
+    {.name = "notch_depth", .type = LDPMP_KEY_REAL, .unit = "m",
+     .range = "(0, inf)",
+     .doc = "notched: notch depth along y from y = 0 (required)"},
+    {.name = NULL}};
+
+const ldpmp_key ldpmp_schema_particles[] = {
+    {.name = "d_min", .type = LDPMP_KEY_REAL, .unit = "m", .def = "1e-3",
+     .range = "(0, inf)",
+     .doc = "smallest simulated filler diameter; also sets the surface node "
+            "spacing and diameter"},
+    {.name = "d_max", .type = LDPMP_KEY_REAL, .unit = "m", .def = "4e-3",
+     .range = "(0, inf)", .doc = "largest filler diameter"},
+    {.name = "distribution", .type = LDPMP_KEY_ENUM, .def = "fuller",
+     .choices = "fuller|sieve",
+     .doc = "size distribution: Fuller curve P = (d/d_max)^n or the sieve "
+            "table; both truncated to [d_min, d_max]"},
+    {.name = "fuller_exponent", .type = LDPMP_KEY_REAL, .unit = "1",
+     .def = "0.5", .range = "(0, 3)", .doc = "Fuller exponent n"},
+    {.name = "sieve", .type = LDPMP_KEY_GROUP,
+     .doc = "tabulated sieve curve (distribution = \"sieve\")",
+     .children = sieve_keys},
+    {.name = "volume_fraction", .type = LDPMP_KEY_REAL, .unit = "1",
+     .def = "0.4", .range = "(0, 0.75)",
+     .doc = "target volume of the simulated filler (d_min..d_max) over the "
+            "specimen volume"},
+    {.name = "seed", .type = LDPMP_KEY_INT, .def = "1", .range = "[0, inf)",
+     .doc = "random seed: the same seed gives identical meshes"},
+    {.name = "min_gap", .type = LDPMP_KEY_REAL, .unit = "m",
+     .range = "[0, inf)",
+     .doc = "minimum gap between particle surfaces (default 0.1 d_min); "
+            "particle surfaces keep d_min/2 + min_gap from the specimen "
+            "surface"},
+    {.name = "surface_spacing", .type = LDPMP_KEY_REAL, .unit = "1",
+     .def = "1", .range = "(0, inf)",
+     .doc = "surface node spacing as a multiple of d_min"},
+    {.name = "max_attempts", .type = LDPMP_KEY_INT, .def = "20000",
+     .range = "[1, inf)",
+     .doc = "random placement trials per particle before giving up"},
+    {.name = "allow_shortfall", .type = LDPMP_KEY_BOOL, .def = "false",
+     .doc = "when a particle finds no room: stop placing and continue with "
+            "the fraction reached (warning) instead of failing"},
+    {.name = NULL}};
+
+int ldpmp_cli_read_geometry(const ldpmp_input *in, ldpmp_specimen *spec,
+                            ldpmp_particles_options *o) {
+  memset(spec, 0, sizeof *spec);
+  ldpmp_particles_options_defaults(o);
+  int shape = ldpmp_input_enum(in, "specimen.shape");
+  spec->shape = shape == 1   ? LDPMP_SPECIMEN_CYLINDER
+                : shape == 2 ? LDPMP_SPECIMEN_NOTCHED
+                             : LDPMP_SPECIMEN_BOX;
+  if (spec->shape == LDPMP_SPECIMEN_CYLINDER) {
+    if (!ldpmp_input_has(in, "specimen.diameter")) {
+      return ldpmp_input_error(in, "specimen.diameter",
+                               "missing (required for shape = \"cylinder\")");
+    }
+    if (!ldpmp_input_has(in, "specimen.height")) {
+      return ldpmp_input_error(in, "specimen.height",
+                               "missing (required for shape = \"cylinder\")");
+    }
+    spec->size[0] = spec->size[1] = ldpmp_input_real(in, "specimen.diameter");
+    spec->size[2] = ldpmp_input_real(in, "specimen.height");
+  } else {
+    if (ldpmp_input_count(in, "specimen.size") != 3) {
+      return ldpmp_input_error(in, "specimen.size",
+                               "missing: expected [Lx, Ly, Lz] in m");
+    }
+    spec->size[0] = ldpmp_input_real(in, "specimen.size.[0]");
+    spec->size[1] = ldpmp_input_real(in, "specimen.size.[1]");
+    spec->size[2] = ldpmp_input_real(in, "specimen.size.[2]");
+  }
+  if (spec->shape == LDPMP_SPECIMEN_NOTCHED) {
+    if (!ldpmp_input_has(in, "specimen.notch_width")) {
+      return ldpmp_input_error(in, "specimen.notch_width",
+                               "missing (required for shape = \"notched\")");
+    }
+    if (!ldpmp_input_has(in, "specimen.notch_depth")) {
+      return ldpmp_input_error(in, "specimen.notch_depth",
+                               "missing (required for shape = \"notched\")");
+    }
+    spec->notch_width = ldpmp_input_real(in, "specimen.notch_width");
+    spec->notch_depth = ldpmp_input_real(in, "specimen.notch_depth");
+  }
+  o->d_min = ldpmp_input_real(in, "particles.d_min");
+  o->d_max = ldpmp_input_real(in, "particles.d_max");
+  o->psd = ldpmp_input_enum(in, "particles.distribution") == 1
+               ? LDPMP_PSD_SIEVE
+               : LDPMP_PSD_FULLER;
+  o->fuller_exponent = ldpmp_input_real(in, "particles.fuller_exponent");
+  if (o->psd == LDPMP_PSD_SIEVE) {
+    size_t nd = ldpmp_input_count(in, "particles.sieve.diameter");
+    size_t np = ldpmp_input_count(in, "particles.sieve.passing");
+    if (nd < 2) {
+      return ldpmp_input_error(in, "particles.sieve.diameter",
+                               "missing: distribution = \"sieve\" needs at "
+                               "least 2 sieve sizes");
+    }
+    if (np != nd) {
+      return ldpmp_input_error(in, "particles.sieve.passing",
+                               "expected %zu values (one per sieve size), "
+                               "got %zu",
+                               nd, np);
+    }
+    o->sieve_count = nd;
+    for (size_t k = 0; k < nd; k++) {
+      char p[96];
+      snprintf(p, sizeof p, "particles.sieve.diameter.[%zu]", k);
+      o->sieve_diameter[k] = ldpmp_input_real(in, p);
+      snprintf(p, sizeof p, "particles.sieve.passing.[%zu]", k);
+      o->sieve_passing[k] = ldpmp_input_real(in, p);
+    }
+  }
+  o->volume_fraction = ldpmp_input_real(in, "particles.volume_fraction");
+  o->seed = (uint64_t)ldpmp_input_int(in, "particles.seed");
+  o->min_gap = ldpmp_input_has(in, "particles.min_gap")
+                   ? ldpmp_input_real(in, "particles.min_gap")
+                   : -1.0;
+  o->surface_spacing = ldpmp_input_real(in, "particles.surface_spacing");
+  o->max_attempts = ldpmp_input_int(in, "particles.max_attempts");
+  o->allow_shortfall = ldpmp_input_bool(in, "particles.allow_shortfall");
+
+  const char *bad = NULL;
+  if (ldpmp_geometry_validate(spec, o, &bad) != LDPMP_SUCCESS) {
+    char msg[512];
+    snprintf(msg, sizeof msg, "%s", ldpmp_error_message());
+    const char *key = bad ? bad : "specimen";
+    if (spec->shape == LDPMP_SPECIMEN_CYLINDER &&
+        strcmp(key, "specimen.size") == 0) {
+      key = spec->size[2] < spec->size[0] ? "specimen.height"
+                                          : "specimen.diameter";
+    }
+    return ldpmp_input_error(in, key, "%s", msg);
+  }
+  return LDPMP_SUCCESS;
+}
