@@ -9,18 +9,24 @@ ldpmp_SOURCES += src/cli/cmd_verify.c
 
 verify_drivers = \
 	verification/01-linear-chain/driver \
-	verification/02-eyring-work-precision/driver
+	verification/02-eyring-work-precision/driver \
+	verification/03-long-term-creep/driver
 
 # Built by `make` too (small programs) so that a broken driver is noticed
 # at once; never installed.
 noinst_PROGRAMS = $(verify_drivers)
 
 verification_01_linear_chain_driver_SOURCES = \
-	verification/01-linear-chain/driver.c verification/common/vcommon.h
+	verification/01-linear-chain/driver.c verification/common/vcommon.h \
+	verification/common/vchain.h
 verification_01_linear_chain_driver_LDADD = libldpmp.la $(LDPMP_DEPS_LIBS)
 verification_02_eyring_work_precision_driver_SOURCES = \
 	verification/02-eyring-work-precision/driver.c verification/common/vcommon.h
 verification_02_eyring_work_precision_driver_LDADD = libldpmp.la $(LDPMP_DEPS_LIBS)
+verification_03_long_term_creep_driver_SOURCES = \
+	verification/03-long-term-creep/driver.c verification/common/vcommon.h \
+	verification/common/vchain.h
+verification_03_long_term_creep_driver_LDADD = libldpmp.la $(LDPMP_DEPS_LIBS)
 
 VERIFY_ENV = LDPMP='$(abs_top_builddir)/ldpmp' PYTHON_VTK='$(PYTHON_VTK)' \
 	VERIFY_BINDIR='$(abs_top_builddir)/verification' \
@@ -41,7 +47,9 @@ EXTRA_DIST += tests/test_verify_cli.sh verification/run.sh \
 	verification/01-linear-chain/plot.py \
 	verification/02-eyring-work-precision/meta \
 	verification/02-eyring-work-precision/README.md \
-	verification/02-eyring-work-precision/plot.py
+	verification/02-eyring-work-precision/plot.py \
+	verification/03-long-term-creep/meta verification/03-long-term-creep/README.md \
+	verification/03-long-term-creep/plot.py
 
 clean-local: clean-verify
 clean-verify:
