@@ -6,3 +6,8 @@ libldpmp_la_SOURCES += src/geometry/mesh.c src/geometry/psd.c \
 pkginclude_HEADERS += include/ldpmp/geometry.h include/ldpmp/vtk.h
 ldpmp_SOURCES += src/cli/cmd_mesh.c src/cli/input_geometry.c \
 	src/cli/input_geometry.h
+dist_pkgdata_SCRIPTS += scripts/plot_psd.py
+check_PROGRAMS += tests/test_geometry
+tests_test_geometry_SOURCES = tests/test_geometry.c
+tests_test_geometry_LDADD = libldpmp.la $(LDPMP_DEPS_LIBS)
+TESTS += tests/test_geometry
