@@ -184,6 +184,7 @@ static void test_api(void) {
   ldpmp_facet_integrator_create(&m, LDPMP_INTEGRATOR_EXPLICIT, NULL, &w);
   ldpmp_facet_state_init(&m, &s0);
   s0.sig_mu[0][1] = 800 * m.sigma_D0;
+  s0.sig_D_eff[1] = 800 * m.sigma_D0;
   {
     int rc = ldpmp_facet_advance(w, 1e-4, e0, e0, 0.1, &s0, &s1, sig, tan, NULL);
     tap_ok(rc == LDPMP_ENUMERIC, "shift-factor overflow reported: %s",

@@ -129,9 +129,9 @@ double ldpmp_material_compaction_boundary(const ldpmp_material *m,
 /** Per-facet state: plain, fixed size, memcpy-able. Stresses are
  *  "effective" (undamaged) where so noted. */
 typedef struct {
-  double sig_mu[LDPMP_CHAIN_MAX][3]; /**< Maxwell unit stresses on (ND,M,L),
-                                          effective, Pa */
   double sig_V_eff;   /**< effective volumetric stress, Pa */
+  double sig_D_eff[3];/**< effective deviatoric stress (ND, M, L) = sum of
+                           the units + long-term unit, Pa */
   double damage;      /**< fracture/friction damage d in [0, 1) */
   double wN_max;      /**< max normal crack opening (w_V + w_ND)_max, m */
   double wT_max;      /**< max shear crack opening, m */
@@ -147,6 +147,9 @@ typedef struct {
   double dissipated;  /**< work - stored energy, J/m^3 */
   double h_last;      /**< last CVODE internal step, s (0: none yet) */
   int compacted;      /**< nonzero once on the compaction boundary */
+  /* last, so that only the units in use need copying */
+  double sig_mu[LDPMP_CHAIN_MAX][3]; /**< Maxwell unit stresses on (ND,M,L),
+                                          effective, Pa */
 } ldpmp_facet_state;
 
 /** Virgin state: zero stresses and history. */

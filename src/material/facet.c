@@ -3,10 +3,16 @@
  * boundaries (Eqs. 25-37). SI units. See docs/formulation.md "Facet law". */
 #include <float.h>
 #include <math.h>
+#include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "material/facet_impl.h"
+
+/* inline max/min (fmax/fmin are library calls at -O2; no NaN can reach
+ * these: inputs are checked finite) */
+static inline double dmax(double a, double b) { return a > b ? a : b; }
+static inline double dmin(double a, double b) { return a < b ? a : b; }
 
 void ldpmp_integrator_options_defaults(ldpmp_integrator_options *o) {
   o->rtol = 1e-6;
@@ -154,38 +160,46 @@ double ldpmp_facet_instantaneous_modulus(const ldpmp_material *m, double dt,
 
 /* Exponential algorithm, Eqs. 14-16, unit by unit, shift factor frozen at
  * t_n. Returns Ehat (Eq. 15). */
-static int explicit_chain(const ldpmp_material *m, const double eD_old[3],
+static int explicit_chain(const ldpmp_facet_integrator *w, const double eD_old[3],
                           const double eD_new[3], double dt,
                           const ldpmp_facet_state *old, ldpmp_facet_state *s,
                           double *Ehat) {
-  double sD[3], g, a, dE[3];
+  const ldpmp_material *m = w->m;
+  double sD[3], g, dE[3], Eh;
   size_t mu;
   int i;
-  dev_stress(m, &old->sig_mu[0][0], eD_old, sD);
-  g = ldpmp_facet_inv_shift(norm3(sD), m->sigma_D0, NULL);
+  /* sigma_D(t_n) of the state (kept in the state to avoid a unit loop) */
+  g = ldpmp_facet_inv_shift(norm3(old->sig_D_eff), m->sigma_D0, NULL);
   if (!isfinite(g)) {
     return LDPMP_ERROR(LDPMP_ENUMERIC,
                        "facet: shift factor a_sigma underflows at |sigma_D| = "
                        "%g Pa (sigma_D0 = %g Pa)",
-                       norm3(sD), m->sigma_D0);
+                       norm3(old->sig_D_eff), m->sigma_D0);
   }
-  a = 1.0 / g;
   for (i = 0; i < 3; i++) {
     dE[i] = eD_new[i] - eD_old[i];
+    sD[i] = m->E_long_eff * eD_new[i];
   }
-  *Ehat = m->E_long_eff;
+  Eh = m->E_long_eff;
   for (mu = 0; mu < m->chain_count; mu++) {
-    const double x = dt / (m->chain[mu].theta_mu * a);
-    const double beta = isfinite(x) ? exp(-x) : 0.0;
-    const double lam = lambda_of(x);
-    const double E = m->chain[mu].E_mu;
+    /* x = dt / (theta_mu a_sigma(t_n)), a = 1/g frozen at t_n */
+    const double x = dt * g * w->inv_theta[mu];
+    /* one transcendental per unit: em = exp(-x) - 1 */
+    const double em = isfinite(x) ? expm1(-x) : -1.0;
+    const double beta = 1.0 + em;
+    const double Elam = (x > 1e-300) ? -em / x * m->chain[mu].E_mu : m->chain[mu].E_mu;
     for (i = 0; i < 3; i++) {
       /* sigma_mu(t_i) = exp(-x) sigma_mu(t_i-1) + E_mu lambda_mu deps_D:
        * Eq. 14 with Eqs. 15-16 unit by unit */
-      s->sig_mu[mu][i] = beta * old->sig_mu[mu][i] + E * lam * dE[i];
+      s->sig_mu[mu][i] = beta * old->sig_mu[mu][i] + Elam * dE[i];
+      sD[i] += s->sig_mu[mu][i];
     }
-    *Ehat += E * lam;
+    Eh += Elam;
   }
+  for (i = 0; i < 3; i++) {
+    s->sig_D_eff[i] = sD[i];
+  }
+  *Ehat = Eh;
   return LDPMP_SUCCESS;
 }
 
@@ -214,7 +228,7 @@ static double wmax_of(double d, double aN, double aT, double wN0, double wT0,
 static int solve_damage(double S, double B, double wf, double aN, double aT,
                         double wN0, double wT0, double d_old, double *d_out) {
   double lo = d_old, hi = 1.0, d = d_old, h, dh, dw, w, ex;
-  const double tol = 1e-13 * fmax(B, 1.0);
+  const double tol = 1e-13 * dmax(B, 1.0);
   int it;
   w = wmax_of(d, aN, aT, wN0, wT0, &dw);
   h = (1.0 - d) * S - B * exp(-w / wf);
@@ -252,11 +266,12 @@ static int solve_damage(double S, double B, double wf, double aN, double aT,
   return 1;
 }
 
-int ldpmp_facet_finish(const ldpmp_material *m, double length,
+int ldpmp_facet_finish(const ldpmp_facet_integrator *w, double length,
                        const double eps_old[4], const double eps_new[4],
                        const ldpmp_facet_state *old, ldpmp_facet_state *s,
                        double Ehat, double sigma[4], double tangent[16],
                        ldpmp_facet_stats *stats) {
+  const ldpmp_material *m = w->m;
   const int vd = (m->split == LDPMP_SPLIT_VD);
   const double alpha = m->alpha;
   double eD[3], eD_old[3], sD[3], eV, eV_old, eNeq, eT, K, sV, slope = 0.0;
@@ -268,7 +283,9 @@ int ldpmp_facet_finish(const ldpmp_material *m, double length,
 
   ldpmp_facet_dev_strain(m, eps_new, eD);
   ldpmp_facet_dev_strain(m, eps_old, eD_old);
-  dev_stress(m, &s->sig_mu[0][0], eD, sD);
+  for (i = 0; i < 3; i++) {
+    sD[i] = s->sig_D_eff[i];
+  }
   /* the volumetric slot carries eps_V (VD) or the whole eps_N (classical) */
   eV = vd ? eps_new[0] : eps_new[1];
   eV_old = vd ? eps_old[0] : eps_old[1];
@@ -313,9 +330,9 @@ int ldpmp_facet_finish(const ldpmp_material *m, double length,
   }
   s->sig_V_eff = sV;
   s->compacted = old->compacted || on_compaction;
-  s->epsN_eq_min = fmin(old->epsN_eq_min, eNeq);
-  s->epsN_eq_max = fmax(old->epsN_eq_max, eNeq);
-  s->epsT_max = fmax(old->epsT_max, eT);
+  s->epsN_eq_min = dmin(old->epsN_eq_min, eNeq);
+  s->epsN_eq_max = dmax(old->epsN_eq_max, eNeq);
+  s->epsT_max = dmax(old->epsT_max, eT);
 
   /* fracture (Eqs. 25-33) and friction (Eqs. 35-37) */
   {
@@ -325,7 +342,7 @@ int ldpmp_facet_finish(const ldpmp_material *m, double length,
     tension = (sN > 0.0);
     aT = length * T / m->E_D;
     if (tension) {
-      aN = length * fmax(0.0, sV / m->E_V + sD[0] / m->E_D);
+      aN = length * dmax(0.0, sV / m->E_V + sD[0] / m->E_D);
     }
     if (m->fracture) {
       /* Eq. 26 from the history maxima; Eq. 27 */
@@ -338,7 +355,7 @@ int ldpmp_facet_finish(const ldpmp_material *m, double length,
         B = ldpmp_material_strength_t0(m, om);        /* Eq. 30 */
       } else {
         S = T;
-        B = fmax(0.0, ldpmp_material_friction_s0(m, sN)); /* Eq. 36/37 */
+        B = dmax(0.0, ldpmp_material_friction_s0(m, sN)); /* Eq. 36/37 */
       }
       if (solve_damage(S, B, wf, aN, aT, old->wN_max, old->wT_max, old->damage,
                        &d) &&
@@ -347,8 +364,8 @@ int ldpmp_facet_finish(const ldpmp_material *m, double length,
       }
     }
     s->damage = d;
-    s->wN_max = fmax(old->wN_max, d * aN);
-    s->wT_max = fmax(old->wT_max, d * aT);
+    s->wN_max = dmax(old->wN_max, d * aN);
+    s->wT_max = dmax(old->wT_max, d * aT);
     s->w_eq_max = sqrt(s->wN_max * s->wN_max + s->wT_max * s->wT_max); /* Eq. 28 */
   }
   if (tension) {
@@ -401,7 +418,7 @@ int ldpmp_facet_finish(const ldpmp_material *m, double length,
     for (i = 0; i < 3; i++) {
       psiD[i] = 0.5 * m->E_long_eff * eD[i] * eD[i];
       for (mu = 0; mu < m->chain_count; mu++) {
-        psiD[i] += 0.5 * s->sig_mu[mu][i] * s->sig_mu[mu][i] / m->chain[mu].E_mu;
+        psiD[i] += 0.5 * s->sig_mu[mu][i] * s->sig_mu[mu][i] * w->inv_E[mu];
       }
     }
     psi = fac_all * (psiV + psiD[0]) + fac_T * (psiD[1] + psiD[2]);
@@ -443,6 +460,15 @@ int ldpmp_facet_integrator_create(const ldpmp_material *m,
   }
   w->m = m;
   w->kind = kind;
+  {
+    size_t mu;
+    for (mu = 0; mu < m->chain_count; mu++) {
+      w->inv_E[mu] = 1.0 / m->chain[mu].E_mu;
+      w->inv_theta[mu] = 1.0 / m->chain[mu].theta_mu;
+    }
+    w->state_bytes = offsetof(ldpmp_facet_state, sig_mu) +
+                     m->chain_count * sizeof(double[3]);
+  }
   if (opt != NULL) {
     w->opt = *opt;
   } else {
@@ -485,10 +511,15 @@ int ldpmp_facet_advance(ldpmp_facet_integrator *w, double length,
                         double dt, const ldpmp_facet_state *old,
                         ldpmp_facet_state *new_state, double sigma[4],
                         double tangent[16], ldpmp_facet_stats *stats) {
-  const ldpmp_material *m = w->m;
+  const ldpmp_material *m;
   ldpmp_facet_state s;
   double eD_old[3], eD_new[3], Ehat = 0.0, sig[4], tan_local[16];
   int i, rc;
+
+  if (w == NULL || old == NULL || new_state == NULL || sigma == NULL) {
+    return LDPMP_ERROR(LDPMP_EINVAL, "facet advance: NULL argument");
+  }
+  m = w->m;
 
   if (!(dt >= 0.0) || !isfinite(dt)) {
     return LDPMP_ERROR(LDPMP_EINVAL, "facet advance: dt must be >= 0 (got %g s)", dt);
@@ -503,7 +534,8 @@ int ldpmp_facet_advance(ldpmp_facet_integrator *w, double length,
                          "facet advance: non-finite strain component %d", i);
     }
   }
-  s = *old;
+  /* copy only the fields in use (the units beyond chain_count stay 0) */
+  memcpy(&s, old, w->state_bytes);
   ldpmp_facet_dev_strain(m, eps_old, eD_old);
   ldpmp_facet_dev_strain(m, eps_new, eD_new);
   if (stats != NULL) {
@@ -512,14 +544,14 @@ int ldpmp_facet_advance(ldpmp_facet_integrator *w, double length,
   if (w->kind == LDPMP_INTEGRATOR_CVODE && m->chain_count > 0 && dt > 0.0) {
     rc = ldpmp_facet_cvode_chain(w, eD_old, eD_new, dt, old, &s, &Ehat, stats);
   } else {
-    rc = explicit_chain(m, eD_old, eD_new, dt, old, &s, &Ehat);
+    rc = explicit_chain(w, eD_old, eD_new, dt, old, &s, &Ehat);
     if (stats != NULL) {
       stats->steps++;
     }
   }
   if (rc == LDPMP_SUCCESS) {
-    rc = ldpmp_facet_finish(m, length, eps_old, eps_new, old, &s, Ehat, sig,
-                            tan_local, stats);
+    rc = ldpmp_facet_finish(w, length, eps_old, eps_new, old, &s, Ehat, sig,
+                            tangent != NULL ? tan_local : NULL, stats);
   }
   if (rc == LDPMP_SUCCESS) {
     for (i = 0; i < 4; i++) {
@@ -538,7 +570,7 @@ int ldpmp_facet_advance(ldpmp_facet_integrator *w, double length,
     }
     return rc;
   }
-  *new_state = s;
+  memcpy(new_state, &s, w->state_bytes);
   for (i = 0; i < 4; i++) {
     sigma[i] = sig[i];
   }

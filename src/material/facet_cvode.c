@@ -220,6 +220,9 @@ int ldpmp_facet_cvode_chain(ldpmp_facet_integrator *w, const double eps_D_old[3]
       sD[i] += y[3 * mu + i];
     }
   }
+  for (i = 0; i < 3; i++) {
+    s->sig_D_eff[i] = sD[i];
+  }
   g = ldpmp_facet_inv_shift(sqrt(sD[0] * sD[0] + sD[1] * sD[1] + sD[2] * sD[2]),
                             m->sigma_D0, NULL);
   if (!isfinite(g)) {

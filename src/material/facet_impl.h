@@ -12,6 +12,9 @@ struct ldpmp_facet_integrator {
   ldpmp_integrator_kind kind;
   ldpmp_integrator_options opt;
   void *cvode; /* adapter workspace (facet_cvode.c), NULL for explicit */
+  double inv_E[LDPMP_CHAIN_MAX];     /* 1/E_mu */
+  double inv_theta[LDPMP_CHAIN_MAX]; /* 1/theta_mu */
+  size_t state_bytes; /* bytes of a state that carry information */
 };
 
 /* 1/a_sigma(s) = sigma_D0 sinh(s/sigma_D0)/s (Eq. 12 inverted) at the
@@ -43,9 +46,10 @@ void ldpmp_facet_dev_strain(const ldpmp_material *m, const double eps[4],
 
 /* Everything after the chain update: volumetric part, compaction, fracture
  * and friction boundaries, crack/creep strains, energies, tangent. s holds
- * old history and the NEW unit stresses sig_mu on entry. Ehat = dsigma_D /
+ * old history and the NEW unit stresses sig_mu and their total sig_D_eff
+ * (long-term unit included) on entry. Ehat = dsigma_D /
  * deps_D of the chain over the step (Eq. 15, long-term unit included). */
-int ldpmp_facet_finish(const ldpmp_material *m, double length,
+int ldpmp_facet_finish(const ldpmp_facet_integrator *w, double length,
                        const double eps_old[4], const double eps_new[4],
                        const ldpmp_facet_state *old, ldpmp_facet_state *s,
                        double Ehat, double sigma[4], double tangent[16],

@@ -23,3 +23,8 @@ ldpmp_SOURCES += src/cli/cmd_facet.c src/cli/input_material.c src/cli/input_mate
 
 TESTS += tests/test_facet_cli.sh
 EXTRA_DIST += tests/test_facet_cli.sh examples/facet
+
+bench_programs += bench/bench_facet
+bench_bench_facet_SOURCES = bench/bench_facet.c
+bench_bench_facet_LDADD = libldpmp.la $(LDPMP_DEPS_LIBS)
+BENCH_PROGRAMS_RUN += bench/bench_facet

@@ -1,0 +1,216 @@
+/* make bench: facet updates per second per core (explicit and CVODE, chains
+ * of 1, 4 and 8 units, viscoelastic and cracking regimes), the explicit
+ * update against the cost of its M exponentials alone, and the CPU time
+ * each integrator needs to reach a stress accuracy of 1e-6 on a nonlinear
+ * ramp-and-hold history. Figures are printed, not asserted; ratios use
+ * baselines measured in the same run. CPU time of this process. */
+#define _POSIX_C_SOURCE 200809L
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+#include <time.h>
+
+#include "ldpmp/material.h"
+
+static double cpu_now(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static void make_material(ldpmp_material *m, size_t units, int cracking) {
+  size_t i;
+  ldpmp_material_defaults(m);
+  m->E = 2.9e9;
+  m->nu = 0.36;
+  m->chain_count = units;
+  for (i = 0; i < units; i++) {
+    m->chain[i].E_mu = 0.8 / (double)units * m->E / (1 + m->nu);
+    m->chain[i].theta_mu = 0.05 * pow(10.0, (double)i * 4.0 / (double)(units > 1 ? units - 1 : 1));
+  }
+  m->sigma_D0 = 3.3e6;
+  if (cracking) {
+    m->fracture = 1;
+    m->f_t = 45e6;
+    m->f_s = 60e6;
+    m->G_ft = 150;
+    m->G_fs = 600;
+    m->mu0 = 0.2;
+    m->friction = LDPMP_FRICTION_LINEAR;
+  }
+  if (ldpmp_material_finalize(m, NULL) != LDPMP_SUCCESS) {
+    fprintf(stderr, "bench_facet: %s\n", ldpmp_error_message());
+  }
+}
+
+/* strain history (per update k of n): shear ramp + tension in cracking */
+static void strain_at(int cracking, long k, long n, double e[4]) {
+  double f = (double)k / (double)n;
+  e[0] = cracking ? 0.02 * f : 0.0;
+  e[1] = cracking ? 0.02 * f : 0.0;
+  e[2] = 0.01 * f;
+  e[3] = 0.004 * f;
+}
+
+static double updates_per_second(const ldpmp_material *m, ldpmp_integrator_kind kind,
+                                 int cracking, long n, ldpmp_facet_stats *st) {
+  ldpmp_facet_integrator *w = NULL;
+  ldpmp_integrator_options o;
+  ldpmp_facet_state s[2];
+  double e_old[4], e_new[4], sig[4], t0, t1;
+  long k;
+  ldpmp_integrator_options_defaults(&o);
+  ldpmp_facet_integrator_create(m, kind, &o, &w);
+  ldpmp_facet_state_init(m, &s[0]);
+  memset(st, 0, sizeof(*st));
+  strain_at(cracking, 0, n, e_old);
+  t0 = cpu_now();
+  for (k = 1; k <= n; k++) {
+    strain_at(cracking, k, n, e_new);
+    if (ldpmp_facet_advance(w, 1e-4, e_old, e_new, 0.01, &s[(k - 1) & 1], &s[k & 1],
+                            sig, NULL, st) != LDPMP_SUCCESS) {
+      fprintf(stderr, "bench_facet: advance failed: %s\n", ldpmp_error_message());
+      break;
+    }
+    memcpy(e_old, e_new, sizeof(e_old));
+  }
+  t1 = cpu_now();
+  ldpmp_facet_integrator_destroy(&w);
+  return (double)n / (t1 - t0);
+}
+
+/* the M exponentials alone, with the same argument pattern */
+static volatile double sink;
+static double exps_per_update_time(const ldpmp_material *m, long n) {
+  double t0, t1, acc = 0.0;
+  long k;
+  size_t i;
+  t0 = cpu_now();
+  for (k = 1; k <= n; k++) {
+    double a = 1.0 + 1e-9 * (double)k; /* varying, as the shift factor */
+    for (i = 0; i < m->chain_count; i++) {
+      acc += expm1(-0.01 / (m->chain[i].theta_mu * a));
+    }
+  }
+  t1 = cpu_now();
+  sink = acc;
+  return (t1 - t0) / (double)n;
+}
+
+/* ramp-and-hold (ramp 0..8 s, hold 8..16 s), stress samples every 0.5 s */
+#define NSAMP 32
+static double history(const ldpmp_material *m, ldpmp_integrator_kind kind, double rtol,
+                      double dt, double out[NSAMP][4], double *cpu) {
+  ldpmp_facet_integrator *w = NULL;
+  ldpmp_integrator_options o;
+  ldpmp_facet_state s, ns;
+  double e_old[4] = {0, 0, 0, 0}, e[4], sig[4] = {0, 0, 0, 0}, t = 0.0, t0;
+  int i, k, n = (int)(0.5 / dt + 0.5);
+  ldpmp_integrator_options_defaults(&o);
+  if (rtol > 0) {
+    o.rtol = rtol;
+  }
+  o.atol = 1e-6;
+  o.max_steps = 1000000;
+  if (ldpmp_facet_integrator_create(m, kind, &o, &w) != LDPMP_SUCCESS) {
+    fprintf(stderr, "bench_facet: %s\n", ldpmp_error_message());
+    return NAN;
+  }
+  ldpmp_facet_state_init(m, &s);
+  t0 = cpu_now();
+  for (k = 0; k < NSAMP; k++) {
+    for (i = 0; i < n; i++) {
+      double r;
+      t += dt;
+      r = fmin(t, 8.0);
+      e[0] = 0.0;
+      e[1] = 0.0;
+      e[2] = 2.5e-3 * r;
+      e[3] = 0.7e-3 * r;
+      ldpmp_facet_advance(w, 1e-4, e_old, e, dt, &s, &ns, sig, NULL, NULL);
+      s = ns;
+      memcpy(e_old, e, sizeof(e));
+    }
+    memcpy(out[k], sig, sizeof(sig));
+  }
+  *cpu = cpu_now() - t0;
+  ldpmp_facet_integrator_destroy(&w);
+  return 0.0;
+}
+
+static double rel_err(double a[NSAMP][4], double b[NSAMP][4]) {
+  double scale = 0.0, diff = 0.0;
+  int k, c;
+  for (k = 0; k < NSAMP; k++) {
+    for (c = 0; c < 4; c++) {
+      scale = fmax(scale, fabs(b[k][c]));
+      diff = fmax(diff, fabs(a[k][c] - b[k][c]));
+    }
+  }
+  return diff / scale;
+}
+
+int main(void) {
+  static const size_t units[4] = {1, 4, 8, 16};
+  ldpmp_material m;
+  ldpmp_facet_stats st;
+  int u, cr;
+  printf("# bench_facet: facet updates per second per core (CPU time, one thread)\n");
+  printf("# (16 units = the PEEK chain size; the issue asks for 1, 4 and 8)\n");
+  printf("%-8s %-6s %-10s %14s %12s %14s %18s\n", "regime", "units", "integrator",
+         "updates/s", "ns/update", "cvode st/upd", "explicit/exps");
+  for (cr = 0; cr < 2; cr++) {
+    for (u = 0; u < 4; u++) {
+      double ex, cv, texp;
+      long n_ex = 400000, n_cv = 20000;
+      make_material(&m, units[u], cr);
+      texp = exps_per_update_time(&m, n_ex);
+      ex = updates_per_second(&m, LDPMP_INTEGRATOR_EXPLICIT, cr, n_ex, &st);
+      printf("%-8s %-6zu %-10s %14.4g %12.1f %14s %18.2f\n",
+             cr ? "cracking" : "visco", units[u], "explicit", ex, 1e9 / ex, "-",
+             (1.0 / ex) / texp);
+      cv = updates_per_second(&m, LDPMP_INTEGRATOR_CVODE, cr, n_cv, &st);
+      printf("%-8s %-6zu %-10s %14.4g %12.1f %14.2f %18s\n",
+             cr ? "cracking" : "visco", units[u], "cvode", cv, 1e9 / cv,
+             (double)st.steps / (double)n_cv, "-");
+    }
+  }
+  printf("# explicit/exps = CPU time of one explicit update / CPU time of its M\n"
+         "#   exponentials alone (expm1, same arguments); target <= 2\n");
+
+  /* accuracy 1e-6 on the nonlinear ramp-and-hold history, 4 Eyring units */
+  {
+    static double ref[NSAMP][4], out[NSAMP][4];
+    double cpu, err, dt, rtol, cpu_ex = NAN, cpu_cv = NAN, dt_ok = NAN, rtol_ok = NAN;
+    double err_ex = NAN, err_cv = NAN;
+    make_material(&m, 4, 0);
+    history(&m, LDPMP_INTEGRATOR_CVODE, 1e-12, 0.5, ref, &cpu);
+    for (dt = 0.01; dt > 1e-7; dt *= 0.5) {
+      history(&m, LDPMP_INTEGRATOR_EXPLICIT, 0, dt, out, &cpu);
+      err = rel_err(out, ref);
+      if (err <= 1e-6) {
+        cpu_ex = cpu;
+        dt_ok = dt;
+        err_ex = err;
+        break;
+      }
+    }
+    for (rtol = 1e-4; rtol > 1e-12; rtol *= 0.5) {
+      history(&m, LDPMP_INTEGRATOR_CVODE, rtol, 0.5, out, &cpu);
+      err = rel_err(out, ref);
+      if (err <= 1e-6) {
+        cpu_cv = cpu;
+        rtol_ok = rtol;
+        err_cv = err;
+        break;
+      }
+    }
+    printf("# ramp-and-hold, 4 Eyring units, stress accuracy 1e-6 relative to a "
+           "cvode rtol 1e-12 reference\n");
+    printf("explicit: dt = %.3g s, error %.3g, CPU %.4g s\n", dt_ok, err_ex, cpu_ex);
+    printf("cvode:    facet step 0.5 s, rtol = %.3g, error %.3g, CPU %.4g s\n",
+           rtol_ok, err_cv, cpu_cv);
+    printf("cpu(explicit) / cpu(cvode) at 1e-6 = %.3g  (target > 1)\n", cpu_ex / cpu_cv);
+  }
+  return 0;
+}
