@@ -11,3 +11,6 @@ check_PROGRAMS += tests/test_geometry
 tests_test_geometry_SOURCES = tests/test_geometry.c
 tests_test_geometry_LDADD = libldpmp.la $(LDPMP_DEPS_LIBS)
 TESTS += tests/test_geometry
+TESTS += tests/test_vtk_mesh.py
+EXTRA_DIST += tests/test_vtk_mesh.py examples/mesh/box.cfg \
+	examples/mesh/cylinder.cfg examples/mesh/notched_beam.cfg
