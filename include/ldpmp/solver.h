@@ -68,6 +68,9 @@ int ldpmp_linsolve_solve(ldpmp_linsolve *s, const double *b, double *x);
 void ldpmp_linsolve_get_stats(const ldpmp_linsolve *s,
                               ldpmp_linsolve_stats *st);
 void ldpmp_linsolve_destroy(ldpmp_linsolve **s);
+/** AUTO only: continue with library @p kind (restart: the choice made
+ *  before the checkpoint). No-op for an explicitly chosen library. */
+void ldpmp_linsolve_set_active(ldpmp_linsolve *s, ldpmp_linear_kind kind);
 
 /* ------------------------------------------------ boundary conditions */
 

@@ -405,6 +405,13 @@ void ldpmp_linsolve_get_stats(const ldpmp_linsolve *s,
   *st = s->st;
 }
 
+void ldpmp_linsolve_set_active(ldpmp_linsolve *s, ldpmp_linear_kind kind) {
+  if (s->requested == LDPMP_LINEAR_AUTO && kind != LDPMP_LINEAR_AUTO) {
+    s->active = kind;
+    s->st.active = kind;
+  }
+}
+
 void ldpmp_linsolve_destroy(ldpmp_linsolve **ps) {
   if (!ps || !*ps) {
     return;

@@ -1,0 +1,541 @@
+/* ldpmp run: quasi-static lattice test -> CSV per step, VTK XML series
+ * (.pvd), load-displacement PNG, restart checkpoints. */
+#define _POSIX_C_SOURCE 200809L
+#define _GNU_SOURCE
+#include <errno.h>
+#include <getopt.h>
+#include <math.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/types.h>
+
+#include "cli/commands.h"
+#include "cli/input_geometry.h"
+#include "cli/input_material.h"
+#include "cli/input_run.h"
+#include "cli/plot.h"
+#include "ldpmp/csv.h"
+#include "ldpmp/geometry.h"
+#include "ldpmp/lattice.h"
+#include "ldpmp/solver.h"
+#include "ldpmp/vtk.h"
+
+static volatile sig_atomic_t interrupted = 0;
+
+static void on_sigint(int sig) {
+  (void)sig;
+  interrupted = 1;
+}
+
+static void usage(FILE *f) {
+  fprintf(f,
+          "Usage: ldpmp run [options] FILE.cfg\n"
+          "\n"
+          "Quasi-static lattice test of a particle-filled polymer specimen\n"
+          "under a loading history (tension, compression, bending, creep,\n"
+          "relaxation). Results in <output.directory>/<output.name>/:\n"
+          "  run.csv        one row per step (time, control values, reactions,\n"
+          "                 energies and their balance error, iterations)\n"
+          "  nodes.pvd      node displacements and rotations (ParaView)\n"
+          "  facets.pvd     facets with crack opening, damage, stresses\n"
+          "  curve.png      load-displacement plot of the first channel\n"
+          "  checkpoint.bin restart point (ldpmp run --restart FILE.cfg)\n"
+          "\n"
+          "Options:\n"
+          "  --restart         continue from the last checkpoint\n"
+          "  --stop-after N    stop (with a checkpoint) after step N\n"
+          "  --threads N       OpenMP threads of the facet loop\n"
+          "  --no-plot         do not make PNG plots\n"
+          "  --help-input      list every input key\n"
+          "  -q, -v            quiet / verbose\n"
+          "  -h, --help        this help\n"
+          "Exit status: 0 done, 1 the run failed or was interrupted (the last\n"
+          "converged state is written), 2 bad usage or input.\n");
+}
+
+static int mkdir_p(const char *path) {
+  char buf[2048];
+  snprintf(buf, sizeof buf, "%s", path);
+  for (char *p = buf + 1; *p; p++) {
+    if (*p == '/') {
+      *p = '\0';
+      if (mkdir(buf, 0777) != 0 && errno != EEXIST) {
+        return LDPMP_ERROR(LDPMP_EIO, "cannot create folder %s: %s", buf,
+                           strerror(errno));
+      }
+      *p = '/';
+    }
+  }
+  if (mkdir(buf, 0777) != 0 && errno != EEXIST) {
+    return LDPMP_ERROR(LDPMP_EIO, "cannot create folder %s: %s", buf,
+                       strerror(errno));
+  }
+  return LDPMP_SUCCESS;
+}
+
+typedef struct {
+  const ldpmp_mesh *mesh;
+  const ldpmp_lattice *lat;
+  const ldpmp_solver *solver;
+  char dir[1100];
+  ldpmp_pvd *pvd_nodes, *pvd_facets;
+  double *buf; /* scratch */
+} vtk_writer;
+
+static int write_vtk(vtk_writer *w, long step, double time) {
+  const ldpmp_mesh *M = w->mesh;
+  size_t nn = M->node_count, nf = M->facet_count;
+  const double *u = ldpmp_solver_displacement(w->solver);
+  double *disp = w->buf, *rot = disp + 3 * nn;
+  for (size_t a = 0; a < nn; a++) {
+    for (int c = 0; c < 3; c++) {
+      disp[3 * a + c] = u[6 * a + c];
+      rot[3 * a + c] = u[6 * a + 3 + c];
+    }
+  }
+  ldpmp_vtk_array pd[] = {
+      {"displacement", LDPMP_VTK_FLOAT64, 3, disp},
+      {"rotation", LDPMP_VTK_FLOAT64, 3, rot},
+      {"radius", LDPMP_VTK_FLOAT64, 1, M->node_radius},
+      {"kind", LDPMP_VTK_UINT8, 1, M->node_kind},
+  };
+  ldpmp_vtu_desc d = {.point_count = nn,
+                      .points = M->node_x,
+                      .cell_count = nn,
+                      .cell_type = LDPMP_VTK_VERTEX,
+                      .connectivity = NULL,
+                      .point_data = pd,
+                      .point_data_count = 4};
+  char name[64], path[1200];
+  snprintf(name, sizeof name, "nodes_%06ld.vtu", step);
+  snprintf(path, sizeof path, "%s/%s", w->dir, name);
+  LDPMP_CHECK(ldpmp_vtk_write_vtu(path, &d));
+  LDPMP_CHECK(ldpmp_pvd_add(w->pvd_nodes, time, 0, name));
+
+  const ldpmp_facet_state *st = ldpmp_lattice_states(w->lat);
+  const double *eps = ldpmp_lattice_committed_strain(w->lat);
+  const double *sig = ldpmp_lattice_committed_stress(w->lat);
+  const ldpmp_material *mat = ldpmp_lattice_material(w->lat);
+  double *crack = rot + 3 * nn, *dmg = crack + nf, *sn = dmg + nf,
+         *stt = sn + nf, *ev = stt + nf, *creep = ev + nf, *en = creep + nf;
+  for (size_t k = 0; k < nf; k++) {
+    crack[k] = ldpmp_facet_crack_opening(&st[k]);
+    dmg[k] = ldpmp_facet_damage(mat, &st[k]);
+    sn[k] = sig[4 * k] + sig[4 * k + 1];
+    stt[k] = hypot(sig[4 * k + 2], sig[4 * k + 3]);
+    ev[k] = eps[4 * k];
+    en[k] = eps[4 * k + 1];
+    creep[k] = ldpmp_facet_creep_strain(&st[k]);
+  }
+  ldpmp_vtk_array cd[] = {
+      {"crack_opening", LDPMP_VTK_FLOAT64, 1, crack},
+      {"damage", LDPMP_VTK_FLOAT64, 1, dmg},
+      {"sigma_N", LDPMP_VTK_FLOAT64, 1, sn},
+      {"sigma_T", LDPMP_VTK_FLOAT64, 1, stt},
+      {"eps_V", LDPMP_VTK_FLOAT64, 1, ev},
+      {"eps_N", LDPMP_VTK_FLOAT64, 1, en},
+      {"creep_strain", LDPMP_VTK_FLOAT64, 1, creep},
+  };
+  ldpmp_vtu_desc df = {.point_count = 3 * nf,
+                       .points = M->facet_vertices,
+                       .cell_count = nf,
+                       .cell_type = LDPMP_VTK_TRIANGLE,
+                       .connectivity = NULL,
+                       .cell_data = cd,
+                       .cell_data_count = 7};
+  snprintf(name, sizeof name, "facets_%06ld.vtu", step);
+  snprintf(path, sizeof path, "%s/%s", w->dir, name);
+  LDPMP_CHECK(ldpmp_vtk_write_vtu(path, &df));
+  LDPMP_CHECK(ldpmp_pvd_add(w->pvd_facets, time, 0, name));
+  return LDPMP_SUCCESS;
+}
+
+/* keep the header and the first @p rows data lines of a CSV (restart) */
+static int csv_truncate(const char *path, long rows) {
+  FILE *f = fopen(path, "r");
+  if (!f) {
+    return LDPMP_ERROR(LDPMP_EIO, "cannot read %s for the restart", path);
+  }
+  char tmp[1400];
+  snprintf(tmp, sizeof tmp, "%s.tmp", path);
+  FILE *g = fopen(tmp, "w");
+  if (!g) {
+    fclose(f);
+    return LDPMP_ERROR(LDPMP_EIO, "cannot write %s", tmp);
+  }
+  char *line = NULL;
+  size_t cap = 0;
+  long n = 0;
+  while (getline(&line, &cap, f) > 0 && n <= rows) {
+    fputs(line, g);
+    n++;
+  }
+  free(line);
+  fclose(f);
+  if (fclose(g) != 0 || rename(tmp, path) != 0) {
+    return LDPMP_ERROR(LDPMP_EIO, "cannot rewrite %s", path);
+  }
+  return LDPMP_SUCCESS;
+}
+
+static int is_output_step(long step, long every, long last) {
+  if (step == 0 || step == last) {
+    return 1;
+  }
+  return every > 0 && step % every == 0;
+}
+
+int ldpmp_cmd_run(int argc, char **argv) {
+  static const struct option longopts[] = {
+      {"help", no_argument, NULL, 'h'},
+      {"help-input", no_argument, NULL, 'H'},
+      {"restart", no_argument, NULL, 'r'},
+      {"stop-after", required_argument, NULL, 's'},
+      {"threads", required_argument, NULL, 't'},
+      {"no-plot", no_argument, NULL, 'p'},
+      {"quiet", no_argument, NULL, 'q'},
+      {"verbose", no_argument, NULL, 'v'},
+      {NULL, 0, NULL, 0}};
+  int restart = 0, no_plot = 0, threads = -1;
+  long stop_after = -1;
+  int c;
+  optind = 1;
+  while ((c = getopt_long(argc, argv, "hqv", longopts, NULL)) != -1) {
+    switch (c) {
+    case 'h':
+      usage(stdout);
+      return LDPMP_EXIT_OK;
+    case 'H':
+      ldpmp_input_print_schema(stdout, ldpmp_schema_run, "", 0);
+      return LDPMP_EXIT_OK;
+    case 'r':
+      restart = 1;
+      break;
+    case 's':
+      stop_after = strtol(optarg, NULL, 10);
+      break;
+    case 't':
+      threads = (int)strtol(optarg, NULL, 10);
+      break;
+    case 'p':
+      no_plot = 1;
+      break;
+    case 'q':
+      ldpmp_log_set_level(LDPMP_LOG_QUIET);
+      break;
+    case 'v':
+      ldpmp_log_set_level(LDPMP_LOG_DEBUG);
+      break;
+    default:
+      usage(stderr);
+      return LDPMP_EXIT_USAGE;
+    }
+  }
+  if (optind != argc - 1) {
+    usage(stderr);
+    return LDPMP_EXIT_USAGE;
+  }
+  const char *file = argv[optind];
+
+  int rc, exit_code = LDPMP_EXIT_FAILED;
+  ldpmp_input *in = NULL;
+  ldpmp_mesh *mesh = NULL;
+  ldpmp_lattice *lat = NULL;
+  ldpmp_bc *bc = NULL;
+  ldpmp_solver *solver = NULL;
+  ldpmp_csv *csv = NULL;
+  vtk_writer vw;
+  memset(&vw, 0, sizeof vw);
+  static ldpmp_run_config cfg;
+  ldpmp_specimen spec;
+  ldpmp_particles_options popt;
+  ldpmp_material mat;
+
+  /* ---- all input checks before any work */
+  rc = ldpmp_input_open(file, ldpmp_schema_run, &in);
+  if (!rc) {
+    rc = ldpmp_cli_read_geometry(in, &spec, &popt);
+  }
+  if (!rc) {
+    rc = ldpmp_cli_read_material(in, "material", &mat);
+  }
+  if (!rc) {
+    rc = ldpmp_cli_read_run(in, &cfg);
+  }
+  if (rc) {
+    ldpmp_cli_report_error();
+    ldpmp_input_destroy(&in);
+    return ldpmp_cli_exit_code(rc);
+  }
+  if (threads >= 0) {
+    cfg.lattice.threads = threads;
+  }
+
+  /* ---- mesostructure, lattice, boundary conditions */
+  ldpmp_geometry_stats gst;
+  rc = ldpmp_geometry_generate(&spec, &popt, &mesh, &gst);
+  if (rc) {
+    goto fail;
+  }
+  ldpmp_log_info("mesostructure: %zu particles, %zu surface nodes, %zu "
+                 "tetrahedra, %zu facets",
+                 gst.particle_count, gst.surface_node_count, mesh->tet_count,
+                 mesh->facet_count);
+  rc = ldpmp_cli_build_bc(in, mesh, &cfg, &bc);
+  if (rc) {
+    goto fail;
+  }
+  rc = ldpmp_lattice_create(mesh, &mat, &cfg.lattice, &lat);
+  if (rc) {
+    goto fail;
+  }
+  rc = ldpmp_solver_create(lat, bc, &cfg.loading, &cfg.solver, &solver);
+  if (rc) {
+    if (rc == LDPMP_ESINGULAR) {
+      char msg[2048];
+      snprintf(msg, sizeof msg, "%s", ldpmp_error_message());
+      rc = ldpmp_input_error(in, "boundary", "%s", msg);
+    }
+    goto fail;
+  }
+
+  /* ---- output */
+  char dir[1100], path[1300];
+  snprintf(dir, sizeof dir, "%s/%s", cfg.directory, cfg.name);
+  if ((rc = mkdir_p(dir)) != 0) {
+    goto fail;
+  }
+  snprintf(vw.dir, sizeof vw.dir, "%s", dir);
+  vw.mesh = mesh;
+  vw.lat = lat;
+  vw.solver = solver;
+  vw.buf = malloc((6 * mesh->node_count + 7 * mesh->facet_count + 1) *
+                  sizeof(double));
+  if (!vw.buf) {
+    rc = LDPMP_ERROR(LDPMP_ENOMEM, "out of memory");
+    goto fail;
+  }
+  snprintf(path, sizeof path, "%s/nodes.pvd", dir);
+  if ((rc = ldpmp_pvd_create(path, &vw.pvd_nodes)) != 0) {
+    goto fail;
+  }
+  snprintf(path, sizeof path, "%s/facets.pvd", dir);
+  if ((rc = ldpmp_pvd_create(path, &vw.pvd_facets)) != 0) {
+    goto fail;
+  }
+  const char *comp_names[6] = {"ux", "uy", "uz", "rx", "ry", "rz"};
+  size_t nch = cfg.loading.channel_count;
+  static char colbuf[LDPMP_CHANNEL_MAX * 2][96];
+  const char *cols[64];
+  size_t ncol = 0;
+  cols[ncol++] = "step";
+  cols[ncol++] = "time";
+  for (size_t ch = 0; ch < nch; ch++) {
+    const char *unit_d = cfg.channel_component[ch] < 3 ? "m" : "rad";
+    const char *unit_f = cfg.channel_component[ch] < 3 ? "N" : "N_m";
+    snprintf(colbuf[2 * ch], sizeof colbuf[0], "%s_%s_disp_%s",
+             cfg.channel_platen[ch], comp_names[cfg.channel_component[ch]],
+             unit_d);
+    snprintf(colbuf[2 * ch + 1], sizeof colbuf[0], "%s_%s_force_%s",
+             cfg.channel_platen[ch], comp_names[cfg.channel_component[ch]],
+             unit_f);
+    cols[ncol++] = colbuf[2 * ch];
+    cols[ncol++] = colbuf[2 * ch + 1];
+  }
+  const char *tail[] = {"external_work_J", "internal_work_J", "stored_J",
+                        "dissipated_J", "energy_error", "newton_iterations",
+                        "step_cuts", "factorizations", "residual_N",
+                        "facet_advances", "facet_steps", "facet_rhs_evals",
+                        "facet_failures", "facet_seconds", "assembly_seconds"};
+  for (size_t q = 0; q < sizeof tail / sizeof tail[0]; q++) {
+    cols[ncol++] = tail[q];
+  }
+  /* extended DOF of each channel */
+  size_t ch_dof[LDPMP_CHANNEL_MAX];
+  {
+    size_t np = ldpmp_input_count(in, "boundary.platens");
+    for (size_t ch = 0; ch < nch; ch++) {
+      for (size_t p = 0; p < np; p++) {
+        char key[128];
+        snprintf(key, sizeof key, "boundary.platens.[%zu].name", p);
+        if (strcmp(ldpmp_input_string(in, key), cfg.channel_platen[ch]) == 0) {
+          ch_dof[ch] =
+              ldpmp_bc_platen_dof(bc, (int)p, cfg.channel_component[ch]);
+        }
+      }
+    }
+  }
+  long nsteps = ldpmp_loading_step_count(&cfg.loading);
+  char csv_path[1300], ck_path[1300];
+  snprintf(csv_path, sizeof csv_path, "%s/run.csv", dir);
+  snprintf(ck_path, sizeof ck_path, "%s/checkpoint.bin", dir);
+  if (restart) {
+    if ((rc = ldpmp_checkpoint_read(solver, ck_path)) != 0) {
+      goto fail;
+    }
+    long s0 = ldpmp_solver_current_step(solver);
+    ldpmp_log_info("restart from %s at step %ld (t = %g s)", ck_path, s0,
+                   ldpmp_solver_time(solver));
+    if ((rc = csv_truncate(csv_path, s0)) != 0 ||
+        (rc = ldpmp_csv_append(csv_path, ncol, &csv)) != 0) {
+      goto fail;
+    }
+    for (long k = 0; k <= s0; k++) {
+      if (is_output_step(k, cfg.vtk_every, nsteps)) {
+        char name[64];
+        double tk = ldpmp_loading_time(&cfg.loading, k);
+        snprintf(name, sizeof name, "nodes_%06ld.vtu", k);
+        if ((rc = ldpmp_pvd_add(vw.pvd_nodes, tk, 0, name)) != 0) {
+          goto fail;
+        }
+        snprintf(name, sizeof name, "facets_%06ld.vtu", k);
+        if ((rc = ldpmp_pvd_add(vw.pvd_facets, tk, 0, name)) != 0) {
+          goto fail;
+        }
+      }
+    }
+  } else {
+    if ((rc = ldpmp_csv_open(csv_path, cols, ncol, &csv)) != 0) {
+      goto fail;
+    }
+    if ((rc = write_vtk(&vw, 0, 0.0)) != 0) {
+      goto fail;
+    }
+  }
+
+  struct sigaction sa, old_sa;
+  memset(&sa, 0, sizeof sa);
+  sa.sa_handler = on_sigint;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, &old_sa);
+  interrupted = 0;
+
+  ldpmp_progress *prog = NULL;
+  ldpmp_progress_create("run", (double)nsteps, &prog);
+  int run_rc = LDPMP_SUCCESS;
+  while (ldpmp_solver_current_step(solver) < nsteps) {
+    ldpmp_step_info info;
+    run_rc = ldpmp_solver_step(solver, &info);
+    if (run_rc) {
+      break;
+    }
+    const double *v = ldpmp_solver_ext_values(solver);
+    const double *g = ldpmp_solver_ext_forces(solver);
+    double row[64];
+    size_t q = 0;
+    row[q++] = (double)info.step;
+    row[q++] = info.time;
+    for (size_t ch = 0; ch < nch; ch++) {
+      row[q++] = v[ch_dof[ch]];
+      row[q++] = g[ch_dof[ch]];
+    }
+    double scale = fmax(fabs(info.external_work), fabs(info.internal_work));
+    row[q++] = info.external_work;
+    row[q++] = info.internal_work;
+    row[q++] = info.internal_work - info.dissipated;
+    row[q++] = info.dissipated;
+    row[q++] = scale > 0 ? (info.external_work - info.internal_work) / scale
+                         : 0.0;
+    row[q++] = info.iterations;
+    row[q++] = info.cuts;
+    row[q++] = info.factorizations;
+    row[q++] = info.residual;
+    row[q++] = (double)info.lattice.facet.advances;
+    row[q++] = (double)info.lattice.facet.steps;
+    row[q++] = (double)info.lattice.facet.rhs_evals;
+    row[q++] = (double)info.lattice.facet.failures;
+    row[q++] = info.lattice.facet_seconds;
+    row[q++] = info.lattice.assembly_seconds;
+    if ((run_rc = ldpmp_csv_row(csv, row)) != 0) {
+      break;
+    }
+    int stop = interrupted || (stop_after >= 0 && info.step >= stop_after);
+    if (is_output_step(info.step, cfg.vtk_every, nsteps) || stop) {
+      if ((run_rc = write_vtk(&vw, info.step, info.time)) != 0) {
+        break;
+      }
+    }
+    if ((cfg.checkpoint_every > 0 && info.step % cfg.checkpoint_every == 0) ||
+        stop) {
+      if ((run_rc = ldpmp_checkpoint_write(solver, ck_path)) != 0) {
+        break;
+      }
+    }
+    char note[128];
+    snprintf(note, sizeof note, "t = %.4g s, %d it", info.time,
+             info.iterations);
+    ldpmp_progress_update(prog, (double)info.step, note);
+    if (stop) {
+      if (interrupted) {
+        run_rc = LDPMP_ERROR(LDPMP_EINTERRUPTED,
+                             "interrupted at step %ld (t = %g s); results and "
+                             "checkpoint written, continue with --restart",
+                             info.step, info.time);
+      }
+      break;
+    }
+  }
+  ldpmp_progress_destroy(&prog);
+  sigaction(SIGINT, &old_sa, NULL);
+  if (run_rc) {
+    /* keep the last converged state on disk */
+    char msg[2048];
+    snprintf(msg, sizeof msg, "%s", ldpmp_error_message());
+    int st = ldpmp_error_status();
+    long last = ldpmp_solver_current_step(solver);
+    if (run_rc != LDPMP_EINTERRUPTED) {
+      write_vtk(&vw, last, ldpmp_solver_time(solver));
+      ldpmp_checkpoint_write(solver, ck_path);
+    }
+    ldpmp_error_raise(st ? st : run_rc, __FILE__, __LINE__,
+                      "%s (last converged step %ld written to %s)", msg, last,
+                      dir);
+    rc = run_rc;
+    goto fail;
+  }
+  ldpmp_csv_close(&csv);
+  ldpmp_linsolve_stats lst;
+  ldpmp_solver_linear_stats(solver, &lst);
+  ldpmp_log_info("done: %ld steps; linear solver %s: %ld analyses, %ld "
+                 "factorisations (%.3g s), %ld solves (%.3g s); results in %s",
+                 ldpmp_solver_current_step(solver),
+                 ldpmp_linear_name(lst.active), lst.analyses,
+                 lst.factorizations, lst.factor_seconds, lst.solves,
+                 lst.solve_seconds, dir);
+  if (cfg.plot && !no_plot && stop_after < 0) {
+    char png[1300], xl[160], yl[160];
+    snprintf(png, sizeof png, "%s/curve.png", dir);
+    snprintf(xl, sizeof xl, "%s", colbuf[0]);
+    snprintf(yl, sizeof yl, "%s", colbuf[1]);
+    const char *args[] = {csv_path, png, xl, yl, NULL};
+    if (ldpmp_cli_plot("plot_curve.py", args) == 0) {
+      ldpmp_log_info("plot: %s", png);
+    }
+    char pvd[1300], png2[1300];
+    snprintf(pvd, sizeof pvd, "%s/facets.pvd", dir);
+    snprintf(png2, sizeof png2, "%s/cracks.png", dir);
+    const char *args2[] = {pvd, png2, "-1", NULL};
+    if (ldpmp_cli_plot("render_cracks.py", args2) == 0) {
+      ldpmp_log_info("crack pattern: %s", png2);
+    }
+  }
+  exit_code = LDPMP_EXIT_OK;
+  goto cleanup;
+fail:
+  ldpmp_cli_report_error();
+  exit_code = ldpmp_cli_exit_code(rc);
+cleanup:
+  ldpmp_csv_close(&csv);
+  ldpmp_pvd_destroy(&vw.pvd_nodes);
+  ldpmp_pvd_destroy(&vw.pvd_facets);
+  free(vw.buf);
+  ldpmp_solver_destroy(&solver);
+  ldpmp_lattice_destroy(&lat);
+  ldpmp_bc_destroy(&bc);
+  ldpmp_mesh_destroy(&mesh);
+  ldpmp_input_destroy(&in);
+  return exit_code;
+}
