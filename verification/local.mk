@@ -10,7 +10,8 @@ ldpmp_SOURCES += src/cli/cmd_verify.c
 verify_drivers = \
 	verification/01-linear-chain/driver \
 	verification/02-eyring-work-precision/driver \
-	verification/03-long-term-creep/driver
+	verification/03-long-term-creep/driver \
+	verification/05-strength-envelope/driver
 
 # Built by `make` too (small programs) so that a broken driver is noticed
 # at once; never installed.
@@ -27,6 +28,9 @@ verification_03_long_term_creep_driver_SOURCES = \
 	verification/03-long-term-creep/driver.c verification/common/vcommon.h \
 	verification/common/vchain.h
 verification_03_long_term_creep_driver_LDADD = libldpmp.la $(LDPMP_DEPS_LIBS)
+verification_05_strength_envelope_driver_SOURCES = \
+	verification/05-strength-envelope/driver.c verification/common/vcommon.h
+verification_05_strength_envelope_driver_LDADD = libldpmp.la $(LDPMP_DEPS_LIBS)
 
 VERIFY_ENV = LDPMP='$(abs_top_builddir)/ldpmp' PYTHON_VTK='$(PYTHON_VTK)' \
 	VERIFY_BINDIR='$(abs_top_builddir)/verification' \
@@ -49,7 +53,10 @@ EXTRA_DIST += tests/test_verify_cli.sh verification/run.sh \
 	verification/02-eyring-work-precision/README.md \
 	verification/02-eyring-work-precision/plot.py \
 	verification/03-long-term-creep/meta verification/03-long-term-creep/README.md \
-	verification/03-long-term-creep/plot.py
+	verification/03-long-term-creep/plot.py \
+	verification/05-strength-envelope/meta \
+	verification/05-strength-envelope/README.md \
+	verification/05-strength-envelope/plot.py
 
 clean-local: clean-verify
 clean-verify:
