@@ -14,6 +14,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.ticker import ScalarFormatter  # noqa: E402
 
 
 def main(argv):
@@ -49,6 +50,10 @@ def main(argv):
     ax[1].set_title("size distribution by number")
     ax[1].grid(True, which="both", alpha=0.3)
     ax[1].legend(loc="lower right")
+    for a in ax:
+        for axis in (a.xaxis,):
+            axis.set_major_formatter(ScalarFormatter())
+            axis.set_minor_formatter(ScalarFormatter())
     fig.tight_layout()
     fig.savefig(argv[2], dpi=120)
     return 0

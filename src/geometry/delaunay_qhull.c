@@ -41,7 +41,6 @@ int ldpmp_geometry_delaunay(const double *points, size_t count, size_t **tets,
                        "delaunay: need 4 .. 2^31 points (got %zu)", count);
   }
   coordT *pts = malloc(3 * count * sizeof *pts);
-  size_t *perm = NULL;
   qhT *qh = calloc(1, sizeof *qh);
   char *msg = NULL;
   size_t msg_len = 0;
@@ -55,40 +54,14 @@ int ldpmp_geometry_delaunay(const double *points, size_t count, size_t **tets,
     free(msg);
     return LDPMP_ERROR(LDPMP_ENOMEM, "delaunay: out of memory");
   }
-  /* Qhull is much faster on points in random order than on our structured
-   * order (surface grids face by face): feed a fixed pseudo-random
-   * permutation (deterministic, independent of the RNG of the run) */
-  perm = malloc(count * sizeof *perm);
-  if (!perm) {
-    free(pts);
-    free(qh);
-    fclose(err);
-    free(msg);
-    return LDPMP_ERROR(LDPMP_ENOMEM, "delaunay: out of memory");
-  }
-  for (size_t i = 0; i < count; i++) {
-    perm[i] = i;
-  }
-  {
-    uint64_t st = 0x9E3779B97F4A7C15ull;
-    for (size_t i = count - 1; i > 0; i--) {
-      st ^= st << 13;
-      st ^= st >> 7;
-      st ^= st << 17;
-      size_t j = (size_t)(st % (uint64_t)(i + 1));
-      size_t t = perm[i];
-      perm[i] = perm[j];
-      perm[j] = t;
-    }
-  }
-  for (size_t i = 0; i < count; i++) {
-    memcpy(pts + 3 * i, points + 3 * perm[i], 3 * sizeof *pts);
-  }
-  /* d: Delaunay; Qt: triangulated output (simplices; flat ones from
-   * cospherical input are filtered below); Qbb: scale the paraboloid; Qc:
-   * keep coplanar points; Qz: point at infinity for cospherical sets. */
+  memcpy(pts, points, 3 * count * sizeof *pts);
+  /* d: Delaunay; QJ: joggled input, so every facet is a simplex and Qhull
+   * never merges facets (the coplanar, cocircular surface nodes made
+   * 'Qt Qc Qz' quadratic: 82 s instead of 4.6 s on a 63k-node notched
+   * beam); the tetrahedra are then checked in the ORIGINAL coordinates and
+   * exactly flat ones (4 nodes on one face plane) dropped. Qbb: scale the
+   * paraboloid. QR-3: fixed joggle seed, so the output is deterministic. */
   char cmd[64] = "qhull d QJ Qbb QR-3";
-  if (getenv("LDPMP_QHULL_CMD")) { snprintf(cmd, sizeof cmd, "%s", getenv("LDPMP_QHULL_CMD")); }
   QHULL_LIB_CHECK
   qh_zero(qh, err);
   int exitcode = qh_new_qhull(qh, 3, (int)count, pts, False, cmd, NULL, err);
@@ -127,7 +100,7 @@ int ldpmp_geometry_delaunay(const double *points, size_t count, size_t **tets,
             okv = 0;
             break;
           }
-          v[k++] = perm[id];
+          v[k++] = (size_t)id;
         }
         if (!okv || k != 4) {
           rc = LDPMP_ERROR(LDPMP_ENUMERIC,
@@ -164,7 +137,6 @@ int ldpmp_geometry_delaunay(const double *points, size_t count, size_t **tets,
   free(msg);
   free(qh);
   free(pts);
-  free(perm);
   if (rc != LDPMP_SUCCESS) {
     free(out);
     return rc;
@@ -175,4 +147,34 @@ int ldpmp_geometry_delaunay(const double *points, size_t count, size_t **tets,
     *flat_removed = flat;
   }
   return LDPMP_SUCCESS;
+}
+
+int ldpmp_geometry_qhull_only(const double *points, size_t count,
+                              double *seconds) {
+  *seconds = 0;
+  if (count < 4 || count > (size_t)INT32_MAX) {
+    return LDPMP_ERROR(LDPMP_EINVAL, "qhull_only: bad point count %zu", count);
+  }
+  coordT *pts = malloc(3 * count * sizeof *pts);
+  qhT *qh = calloc(1, sizeof *qh);
+  if (!pts || !qh) {
+    free(pts);
+    free(qh);
+    return LDPMP_ERROR(LDPMP_ENOMEM, "qhull_only: out of memory");
+  }
+  memcpy(pts, points, 3 * count * sizeof *pts);
+  char cmd[] = "qhull d QJ Qbb QR-3";
+  qh_zero(qh, stderr);
+  double t0 = ldpmp_geometry_now();
+  int exitcode = qh_new_qhull(qh, 3, (int)count, pts, False, cmd, NULL, stderr);
+  *seconds = ldpmp_geometry_now() - t0;
+  int curlong = 0, totlong = 0;
+  qh_freeqhull(qh, !qh_ALL);
+  qh_memfreeshort(qh, &curlong, &totlong);
+  free(qh);
+  free(pts);
+  return exitcode == qh_ERRnone
+             ? LDPMP_SUCCESS
+             : LDPMP_ERROR(LDPMP_ENUMERIC, "qhull_only: exit code %d",
+                           exitcode);
 }

@@ -16,4 +16,10 @@ void ldpmp_specimen_bbox(const ldpmp_specimen *spec, double lo[3],
 /** Monotonic wall clock (s). */
 double ldpmp_geometry_now(void);
 
+/** Benchmark baseline: run Qhull's Delaunay (same options as
+ *  ldpmp_geometry_delaunay) on the points and return the wall time of the
+ *  qh_new_qhull call alone in *seconds (no permutation, no extraction). */
+int ldpmp_geometry_qhull_only(const double *points, size_t count,
+                              double *seconds);
+
 #endif

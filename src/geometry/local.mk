@@ -14,3 +14,7 @@ TESTS += tests/test_geometry
 TESTS += tests/test_vtk_mesh.py
 EXTRA_DIST += tests/test_vtk_mesh.py examples/mesh/box.cfg \
 	examples/mesh/cylinder.cfg examples/mesh/notched_beam.cfg
+bench_programs += bench/bench_mesh
+BENCH_PROGRAMS_RUN += bench/bench_mesh
+bench_bench_mesh_SOURCES = bench/bench_mesh.c
+bench_bench_mesh_LDADD = libldpmp.la $(LDPMP_DEPS_LIBS)

@@ -1,0 +1,121 @@
+/* make bench: wall time and peak memory of the mesostructure pipeline for
+ * about 1k, 10k and 100k particles (box, Fuller 1..4 mm, fraction 0.3),
+ * split into placement, surface nodes, Delaunay and tessellation, against
+ * Qhull's own Delaunay time on the same points measured in the same run.
+ * Prints a table and writes bench_mesh.csv in the current folder.
+ * LDPMP_BENCH_MESH_MAX=N limits the largest size (default 100000). */
+#define _POSIX_C_SOURCE 200809L
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <sys/resource.h>
+
+#include "geometry/geometry_impl.h"
+#include "ldpmp/geometry.h"
+
+static double peak_rss_bytes(void) {
+  struct rusage ru;
+  getrusage(RUSAGE_SELF, &ru);
+  return 1024.0 * (double)ru.ru_maxrss; /* Linux: KiB */
+}
+
+int main(void) {
+  ldpmp_log_set_level(LDPMP_LOG_WARN);
+  const double sizes[3] = {1e3, 1e4, 1e5};
+  double nmax = 1e5;
+  if (getenv("LDPMP_BENCH_MESH_MAX")) {
+    nmax = atof(getenv("LDPMP_BENCH_MESH_MAX"));
+  }
+  ldpmp_particles_options o;
+  ldpmp_particles_options_defaults(&o);
+  o.d_min = 1e-3;
+  o.d_max = 4e-3;
+  o.volume_fraction = 0.3;
+  o.seed = 2024;
+  /* particles per m^3 from a pilot draw */
+  double per_m3;
+  {
+    ldpmp_rng *rng = NULL;
+    double *d = NULL;
+    size_t n = 0;
+    if (ldpmp_rng_create(1, &rng) ||
+        ldpmp_psd_sample(&o, o.volume_fraction * 1e-4, rng, &d, &n)) {
+      fprintf(stderr, "bench_mesh: %s\n", ldpmp_error_message());
+      return 1;
+    }
+    per_m3 = (double)n / 1e-4;
+    free(d);
+    ldpmp_rng_destroy(&rng);
+  }
+  FILE *csv = fopen("bench_mesh.csv", "w");
+  if (csv) {
+    fprintf(csv, "particles,nodes,tets,facets,t_placement,t_surface,"
+                 "t_delaunay,t_tessellation,t_total,t_qhull,ratio_total_qhull,"
+                 "peak_rss_bytes,bytes_per_facet\n");
+  }
+  printf("%9s %8s %8s %9s | %8s %8s %8s %8s %8s | %8s %7s | %9s %8s\n",
+         "particles", "nodes", "tets", "facets", "place_s", "surf_s",
+         "delaun_s", "tess_s", "total_s", "qhull_s", "tot/qh", "peakMiB",
+         "B/facet");
+  double prevN = 0, prevT = 0;
+  int fail = 0;
+  for (int s = 0; s < 3 && sizes[s] <= nmax; s++) {
+    double L = cbrt(sizes[s] / per_m3);
+    ldpmp_specimen spec = {LDPMP_SPECIMEN_BOX, {L, L, L}, 0, 0};
+    ldpmp_mesh *m = NULL;
+    ldpmp_geometry_stats st;
+    double t0 = ldpmp_geometry_now();
+    int rc = ldpmp_geometry_generate(&spec, &o, &m, &st);
+    double total = ldpmp_geometry_now() - t0;
+    if (rc) {
+      fprintf(stderr, "bench_mesh: %s\n", ldpmp_error_message());
+      return 1;
+    }
+    double peak = peak_rss_bytes();
+    double tq = 0;
+    rc = ldpmp_geometry_qhull_only(m->node_x, m->node_count, &tq);
+    if (rc) {
+      fprintf(stderr, "bench_mesh: %s\n", ldpmp_error_message());
+      return 1;
+    }
+    double bpf = peak / (double)m->facet_count;
+    printf("%9zu %8zu %8zu %9zu | %8.3f %8.3f %8.3f %8.3f %8.3f | %8.3f %7.2f "
+           "| %9.1f %8.0f\n",
+           st.particle_count, m->node_count, m->tet_count, m->facet_count,
+           st.time_placement, st.time_surface, st.time_delaunay,
+           st.time_tessellation, total, tq, total / tq, peak / 1048576.0, bpf);
+    if (csv) {
+      fprintf(csv, "%zu,%zu,%zu,%zu,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.4f,%.0f,%.1f\n",
+              st.particle_count, m->node_count, m->tet_count, m->facet_count,
+              st.time_placement, st.time_surface, st.time_delaunay,
+              st.time_tessellation, total, tq, total / tq, peak, bpf);
+    }
+    double N = (double)m->node_count;
+    if (prevN > 0) {
+      double expo = log(total / prevT) / log(N / prevN);
+      double nlogn = (N * log(N)) / (prevN * log(prevN));
+      printf("          growth from previous size: time x%.2f for nodes x%.2f "
+             "(exponent %.2f; N log N predicts x%.2f)\n",
+             total / prevT, N / prevN, expo, nlogn);
+    }
+    if (total / tq > 4.0) {
+      printf("          TARGET MISSED: pipeline %.2f x Qhull (target <= 4)\n",
+             total / tq);
+      fail = 1;
+    }
+    if (bpf > 1024.0) {
+      printf("          TARGET MISSED: %.0f bytes per facet (target <= 1024)\n",
+             bpf);
+      fail = 1;
+    }
+    prevN = N;
+    prevT = total;
+    ldpmp_mesh_destroy(&m);
+  }
+  if (csv) {
+    fclose(csv);
+  }
+  printf("peak memory is the process peak RSS (getrusage) divided by the facet "
+         "count of that size; sizes run in increasing order\n");
+  return fail ? 1 : 0;
+}
