@@ -11,7 +11,8 @@ verify_drivers = \
 	verification/01-linear-chain/driver \
 	verification/02-eyring-work-precision/driver \
 	verification/03-long-term-creep/driver \
-	verification/05-strength-envelope/driver
+	verification/05-strength-envelope/driver \
+	verification/07-compaction/driver
 
 # Built by `make` too (small programs) so that a broken driver is noticed
 # at once; never installed.
@@ -31,6 +32,9 @@ verification_03_long_term_creep_driver_LDADD = libldpmp.la $(LDPMP_DEPS_LIBS)
 verification_05_strength_envelope_driver_SOURCES = \
 	verification/05-strength-envelope/driver.c verification/common/vcommon.h
 verification_05_strength_envelope_driver_LDADD = libldpmp.la $(LDPMP_DEPS_LIBS)
+verification_07_compaction_driver_SOURCES = \
+	verification/07-compaction/driver.c verification/common/vcommon.h
+verification_07_compaction_driver_LDADD = libldpmp.la $(LDPMP_DEPS_LIBS)
 
 VERIFY_ENV = LDPMP='$(abs_top_builddir)/ldpmp' PYTHON_VTK='$(PYTHON_VTK)' \
 	VERIFY_BINDIR='$(abs_top_builddir)/verification' \
@@ -56,7 +60,9 @@ EXTRA_DIST += tests/test_verify_cli.sh verification/run.sh \
 	verification/03-long-term-creep/plot.py \
 	verification/05-strength-envelope/meta \
 	verification/05-strength-envelope/README.md \
-	verification/05-strength-envelope/plot.py
+	verification/05-strength-envelope/plot.py \
+	verification/07-compaction/meta verification/07-compaction/README.md \
+	verification/07-compaction/plot.py
 
 clean-local: clean-verify
 clean-verify:
