@@ -730,7 +730,7 @@ int ldpmp_lattice_create(const ldpmp_mesh *mesh, const ldpmp_material *mat,
   L->work = calloc((size_t)nt, sizeof *L->work);
   L->thread_stats = calloc((size_t)nt, sizeof *L->thread_stats);
   size_t nd = 6 * L->max_stencil;
-  L->scratch = malloc((nd * nd + 8 * nd + 64) * sizeof(double));
+  L->scratch = malloc((nd * nd + 10 * nd + 64) * sizeof(double));
   if (!L->work || !L->thread_stats || !L->scratch) {
     rc = LDPMP_ERROR(LDPMP_ENOMEM, "lattice: out of memory (workspaces)");
     goto fail;

@@ -8,3 +8,7 @@ libldpmp_la_SOURCES += src/io/checkpoint.c
 ldpmp_SOURCES += src/cli/cmd_run.c src/cli/input_run.c src/cli/input_run.h
 dist_pkgdata_SCRIPTS += scripts/plot_curve.py scripts/render_cracks.py
 EXTRA_DIST += examples/tension/tension.cfg
+check_PROGRAMS += tests/test_lattice
+tests_test_lattice_SOURCES = tests/test_lattice.c
+tests_test_lattice_LDADD = libldpmp.la $(LDPMP_DEPS_LIBS)
+TESTS += tests/test_lattice
