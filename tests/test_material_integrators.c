@@ -193,11 +193,135 @@ static void test_api(void) {
   ldpmp_facet_integrator_destroy(&w);
 }
 
+
+/* gradient of the overstress (the damage row of the CVODE Jacobian)
+ * against central differences, in tension, in compression (friction) and
+ * on the compaction boundary */
+static void test_overstress_gradient(void) {
+  ldpmp_material m;
+  ldpmp_facet_integrator *w = NULL;
+  ldpmp_integrator_options o;
+  ldpmp_facet_state old;
+  ldpmp_facet_step c;
+  double y[13], g[13], yp[13], worst;
+  int reg, i, j;
+  static const char *const name[3] = {"tension", "compression/friction",
+                                      "compaction boundary"};
+  eyring_chain(&m, 1);
+  m.compaction = 1;
+  m.f_Nc0 = 80e6;
+  m.H_c0 = 0.3e9;
+  m.eps_Ncf = 0.2;
+  ldpmp_material_finalize(&m, NULL);
+  ldpmp_integrator_options_defaults(&o);
+  o.overstress_time = 1e-3;
+  ldpmp_facet_integrator_create(&m, LDPMP_INTEGRATOR_CVODE, &o, &w);
+  for (reg = 0; reg < 3; reg++) {
+    ldpmp_facet_state_init(&m, &old);
+    old.wN_max = 1e-8;
+    old.wT_max = 2e-8;
+    old.damage = 0.2;
+    old.epsN_eq_max = reg == 0 ? 4e-3 : 0.0;
+    old.epsT_max = 1e-3;
+    memset(&c, 0, sizeof(c));
+    c.length = 1e-4;
+    c.old = &old;
+    c.K = m.E_V;
+    if (reg == 0) {
+      old.sig_V_eff = 30e6;
+      set_eps(c.eps_old, 3e-3, 4e-3, 1e-3, 0.5e-3);
+    } else if (reg == 1) {
+      old.sig_V_eff = -40e6;
+      set_eps(c.eps_old, -4e-3, -4e-3, 1e-3, 0.5e-3);
+    } else {
+      old.sig_V_eff = -60e6;
+      set_eps(c.eps_old, -0.03, -0.03, 1e-3, 0.5e-3);
+    }
+    set_eps(c.rate, 1e-4, 2e-4, 1e-4, -1e-4);
+    for (i = 0; i < 12; i++) {
+      y[i] = 4e6 * sin(0.7 * i + 0.3) + (i % 3 == 1 ? 5e6 : 0.0);
+    }
+    y[12] = 0.35;
+    ldpmp_facet_overstress(w, &c, 0.3, y, g);
+    worst = 0.0;
+    for (j = 0; j < 13; j++) {
+      double h = (j < 12) ? 1e2 : 1e-7, fp, fm, fd, scale;
+      memcpy(yp, y, sizeof(y));
+      yp[j] = y[j] + h;
+      fp = ldpmp_facet_overstress(w, &c, 0.3, yp, NULL);
+      yp[j] = y[j] - h;
+      fm = ldpmp_facet_overstress(w, &c, 0.3, yp, NULL);
+      fd = (fp - fm) / (2 * h);
+      scale = (j < 12) ? 1.0 / m.f_t : 1.0;
+      worst = fmax(worst, fabs(fd - g[j]) / scale);
+    }
+    tap_ok(worst < 1e-6, "overstress gradient (damage row of the CVODE Jacobian) "
+                         "= central differences, %s: max err %.2g (scaled)",
+           name[reg], worst);
+  }
+  ldpmp_facet_integrator_destroy(&w);
+}
+
+/* the overstress ODE converges to the rate-independent law as its time
+ * tends to 0: tension ramp to failure (2 s), chain of 4 Eyring units */
+static void test_overstress_convergence(void) {
+  ldpmp_material m;
+  static double ref[400], out[400];
+  double err[3], diss[3], taus[3] = {1e-2, 1e-3, 1e-4}, e[4], scale = 0;
+  int k, i, rc = 0;
+  ldpmp_facet_stats st;
+  eyring_chain(&m, 1);
+  ldpmp_material_finalize(&m, NULL);
+  for (k = -1; k < 3; k++) {
+    drv d;
+    ldpmp_integrator_options o;
+    memset(&d, 0, sizeof(d));
+    ldpmp_integrator_options_defaults(&o);
+    o.rtol = 1e-8;
+    o.atol = 1e-4;
+    o.max_steps = 100000;
+    o.overstress_time = k < 0 ? 0.0 : taus[k];
+    d.length = 1e-4;
+    ldpmp_facet_state_init(&m, &d.s);
+    rc |= ldpmp_facet_integrator_create(&m, LDPMP_INTEGRATOR_CVODE, &o, &d.w);
+    for (i = 0; i < 400; i++) {
+      double r = 0.03 * (i + 1) / 400.0;
+      set_eps(e, r, r, 0.2 * r, 0);
+      rc |= drv_strain(&d, e, 0.005);
+      (k < 0 ? ref : out)[i] = d.sig[0] + d.sig[1];
+    }
+    if (k < 0) {
+      for (i = 0; i < 400; i++) {
+        scale = fmax(scale, fabs(ref[i]));
+      }
+    } else {
+      err[k] = 0.0;
+      for (i = 0; i < 400; i++) {
+        err[k] = fmax(err[k], fabs(out[i] - ref[i]) / scale);
+      }
+      diss[k] = ldpmp_facet_dissipated(&d.s);
+      st = d.st;
+    }
+    drv_free(&d);
+  }
+  tap_ok(rc == 0, "overstress runs complete");
+  tap_ok(err[0] > err[1] && err[1] > err[2] && err[2] < 5e-3 && err[0] / err[2] > 30,
+         "overstress ODE -> rate-independent limit: max stress error %.3g, %.3g, "
+         "%.3g for overstress time 1e-2, 1e-3, 1e-4 s (last: %ld steps, %ld "
+         "failures)",
+         err[0], err[1], err[2], st.steps, st.failures);
+  tap_ok(fabs(diss[2] - diss[1]) < fabs(diss[1] - diss[0]),
+         "dissipated energy converges with the overstress time (%.5g, %.5g, %.5g "
+         "J/m^3)", diss[0], diss[1], diss[2]);
+}
+
 int main(void) {
-  tap_plan(2 + 4 + 4 + 7);
+  tap_plan(2 + 4 + 4 + 7 + 3 + 3);
   test_jacobian();
   test_agreement(0);
   test_agreement(1);
   test_api();
+  test_overstress_gradient();
+  test_overstress_convergence();
   return tap_done();
 }

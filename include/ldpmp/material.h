@@ -165,6 +165,14 @@ typedef struct {
   double atol;     /**< CVODE absolute tolerance on unit stresses, Pa
                         (default 1e-3) */
   long max_steps;  /**< CVODE max internal steps per advance (default 5000) */
+  double overstress_time; /**< s. CVODE only: > 0 poses fracture/friction
+                               damage as the overstress ODE
+                               dd/dt = <phi>/overstress_time (phi the
+                               boundary violation / f_t; analytic Jacobian
+                               row); converges to the rate-independent law
+                               at first order as it tends to 0.
+                               0 (default): the rate-independent return at
+                               each step end, as the explicit scheme. */
 } ldpmp_integrator_options;
 void ldpmp_integrator_options_defaults(ldpmp_integrator_options *o);
 

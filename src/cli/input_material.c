@@ -212,5 +212,7 @@ int ldpmp_cli_read_integrator(const ldpmp_input *in, const char *prefix,
               : LDPMP_INTEGRATOR_EXPLICIT;
   opt->rtol = ldpmp_input_real(in, join(p, sizeof p, prefix, "rtol"));
   opt->atol = ldpmp_input_real(in, join(p, sizeof p, prefix, "atol"));
+  opt->overstress_time =
+      ldpmp_input_real(in, join(p, sizeof p, prefix, "overstress_time"));
   return LDPMP_SUCCESS;
 }

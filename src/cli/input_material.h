@@ -8,7 +8,8 @@
 
 /** Children of the top-level `material` group. */
 extern const ldpmp_key ldpmp_schema_material[];
-/** Facet-integrator keys for a `solver` group: facet_integrator, rtol, atol
+/** Facet-integrator keys for a `solver` group: facet_integrator, rtol, atol,
+ *  overstress_time
  *  (append to a solver schema or use via LDPMP_SCHEMA_INTEGRATOR_KEYS). */
 extern const ldpmp_key ldpmp_schema_integrator[];
 
@@ -21,7 +22,12 @@ extern const ldpmp_key ldpmp_schema_integrator[];
    .doc = "CVODE relative tolerance", .def = "1e-6", .range = "(0, 0.1]"},    \
   {.name = "atol", .type = LDPMP_KEY_REAL, .unit = "Pa",                      \
    .doc = "CVODE absolute tolerance on Maxwell-unit stresses",                \
-   .def = "1e-3", .range = "(0, inf)"}
+   .def = "1e-3", .range = "(0, inf)"},                                      \
+  {.name = "overstress_time", .type = LDPMP_KEY_REAL, .unit = "s",           \
+   .doc = "cvode only: > 0 integrates damage as the overstress ODE "          \
+          "dd/dt = <phi>/overstress_time (rate-independent as it -> 0); 0: "  \
+          "the rate-independent return at step ends",                         \
+   .def = "0", .range = "[0, inf)"}
 
 /**
  * Fill @p m from the group at @p prefix (normally "material") of a

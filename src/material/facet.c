@@ -18,6 +18,7 @@ void ldpmp_integrator_options_defaults(ldpmp_integrator_options *o) {
   o->rtol = 1e-6;
   o->atol = 1e-3;
   o->max_steps = 5000;
+  o->overstress_time = 0.0;
 }
 
 void ldpmp_facet_state_init(const ldpmp_material *m, ldpmp_facet_state *s) {
@@ -266,11 +267,162 @@ static int solve_damage(double S, double B, double wf, double aN, double aT,
   return 1;
 }
 
+double ldpmp_facet_step_modulus(const ldpmp_material *m,
+                                const ldpmp_facet_state *old) {
+  double K = m->E_V;
+  if (m->compaction && old->compacted && old->sigma[0] + old->sigma[1] < 0.0) {
+    double sl;
+    (void)ldpmp_material_compaction_boundary(m, old->epsN_eq_min, &sl);
+    if (isfinite(sl) && sl > K) {
+      K = sl;
+    }
+  }
+  return K;
+}
+
+double ldpmp_facet_strength_t0_domega(const ldpmp_material *m, double omega) {
+  const double ft = m->f_t, fs = m->f_s, mu = m->mu0;
+  const double sa = sqrt(m->alpha);
+  const double xi1 = mu * ft - fs;
+  const double xi2 = 2.0 * mu * ft - fs;
+  const double xi3 = 2.0 * mu * mu * ft * ft - fs * fs;
+  const double c = cos(omega), s = sin(omega);
+  const double u = sa * ft * c, du = -sa * ft * s;
+  const double q = xi2 * s + u, dq = xi2 * c + du;
+  const double D = q * q, dD = 2.0 * q * dq;
+  const double N0 = sa * ft * xi2 * c + xi3 * s;
+  const double dN0 = -sa * ft * xi2 * s + xi3 * c;
+  const double R = 2.0 * xi1 * xi1 * (D + u * u - xi3 * s * s);
+  const double dR = 2.0 * xi1 * xi1 * (dD + 2.0 * u * du - 2.0 * xi3 * s * c);
+  const double sq = sqrt(R > 0.0 ? R : 0.0), den = sq - N0;
+  if (!(sq > 0.0)) {
+    return 0.0;
+  }
+  return -ft * (xi2 * xi2 - 2.0 * xi3) * (0.5 * dR / sq - dN0) / (den * den);
+}
+
+double ldpmp_facet_overstress(const ldpmp_facet_integrator *w,
+                              const ldpmp_facet_step *c, double tau,
+                              const double *y, double *grad) {
+  const ldpmp_material *m = w->m;
+  const ldpmp_facet_state *old = c->old;
+  const int vd = (m->split == LDPMP_SPLIT_VD);
+  const size_t M = m->chain_count, n = 3 * M;
+  const double alpha = m->alpha, sa = sqrt(alpha);
+  const double d = y[n];
+  double e[4], e0[4], eD[3], eD0[3], sD[3], eV, eV0, eNeq, eT, sV, dsV = 0.0;
+  double sN, T, S, B, wf, aN = 0.0, aT, daN = 0.0, daT, WN, WT, wv, ex;
+  double gS[3], gB[3], gW[3], dWd, phi_num, dSdN = 0.0, dSdT = 0.0, dBdN = 0.0,
+         dBdT = 0.0, dNd0;
+  int i, onN, onT;
+  size_t mu;
+  for (i = 0; i < 4; i++) {
+    e0[i] = c->eps_old[i];
+    e[i] = c->eps_old[i] + c->rate[i] * tau;
+  }
+  ldpmp_facet_dev_strain(m, e, eD);
+  ldpmp_facet_dev_strain(m, e0, eD0);
+  for (i = 0; i < 3; i++) {
+    sD[i] = m->E_long_eff * eD[i];
+    for (mu = 0; mu < M; mu++) {
+      sD[i] += y[3 * mu + (size_t)i];
+    }
+  }
+  eV = vd ? e[0] : e[1];
+  eV0 = vd ? e0[0] : e0[1];
+  eNeq = vd ? eV + alpha * eD[0] : eV;
+  eT = sqrt(eD[1] * eD[1] + eD[2] * eD[2]);
+  sV = old->sig_V_eff + c->K * (eV - eV0);
+  if (m->compaction && eNeq < 0.0) {
+    double bc = ldpmp_material_compaction_boundary(m, eNeq, NULL);
+    if (isfinite(bc) && sV + sD[0] < bc) {
+      sV = bc - sD[0];
+      dsV = -1.0; /* d sigma_V / d sigma_ND on the compaction boundary */
+    }
+  }
+  sN = sV + sD[0];
+  dNd0 = 1.0 + dsV;
+  T = sqrt(sD[1] * sD[1] + sD[2] * sD[2]);
+  wf = ldpmp_material_wf(m, atan2(dmax(old->epsN_eq_max, eNeq),
+                                  sa * dmax(old->epsT_max, eT)));
+  aT = c->length * T / m->E_D;
+  daT = c->length / m->E_D;
+  if (sN > 0.0) {
+    const double om = atan2(sa * sN, T), r2 = alpha * sN * sN + T * T;
+    const double dB = ldpmp_facet_strength_t0_domega(m, om);
+    S = sqrt(sN * sN + T * T / alpha);
+    B = ldpmp_material_strength_t0(m, om);
+    dSdN = sN / S;
+    dSdT = T / (alpha * S);
+    dBdN = dB * sa * T / r2;
+    dBdT = -dB * sa * sN / r2;
+    {
+      double v = sV / m->E_V + sD[0] / m->E_D;
+      if (v > 0.0) {
+        aN = c->length * v;
+        daN = c->length * (dsV / m->E_V + 1.0 / m->E_D);
+      }
+    }
+  } else {
+    S = T;
+    dSdT = 1.0;
+    B = ldpmp_material_friction_s0(m, sN);
+    dBdN = (m->friction == LDPMP_FRICTION_LINEAR) ? -m->mu0
+                                                  : -m->mu0 * exp(sN / m->f_Nc0);
+    if (B < 0.0) {
+      B = 0.0;
+      dBdN = 0.0;
+    }
+  }
+  WN = d * aN;
+  onN = WN > old->wN_max;
+  if (!onN) {
+    WN = old->wN_max;
+  }
+  WT = d * aT;
+  onT = WT > old->wT_max;
+  if (!onT) {
+    WT = old->wT_max;
+  }
+  wv = sqrt(WN * WN + WT * WT);
+  ex = exp(-wv / wf);
+  phi_num = (1.0 - d) * S - B * ex;
+  if (grad == NULL) {
+    return phi_num / m->f_t;
+  }
+  /* derivatives with respect to the deviatoric stress components */
+  {
+    const double tN = (wv > 0.0 && onN) ? WN / wv * d : 0.0; /* dw/daN */
+    const double tT = (wv > 0.0 && onT) ? WT / wv * d : 0.0; /* dw/daT */
+    double dT[3] = {0.0, 0.0, 0.0};
+    if (T > 0.0) {
+      dT[1] = sD[1] / T;
+      dT[2] = sD[2] / T;
+    }
+    for (i = 0; i < 3; i++) {
+      const double dN = (i == 0) ? dNd0 : 0.0;
+      gS[i] = dSdN * dN + dSdT * dT[i];
+      gB[i] = dBdN * dN + dBdT * dT[i];
+      gW[i] = tN * ((i == 0) ? daN : 0.0) + tT * daT * dT[i];
+    }
+    dWd = (wv > 0.0) ? ((onN ? WN * aN : 0.0) + (onT ? WT * aT : 0.0)) / wv
+                     : 0.0;
+  }
+  for (mu = 0; mu < M; mu++) {
+    for (i = 0; i < 3; i++) {
+      grad[3 * mu + (size_t)i] =
+          ((1.0 - d) * gS[i] - gB[i] * ex + B * ex * gW[i] / wf) / m->f_t;
+    }
+  }
+  grad[n] = (-S + B * ex * dWd / wf) / m->f_t;
+  return phi_num / m->f_t;
+}
+
 int ldpmp_facet_finish(const ldpmp_facet_integrator *w, double length,
                        const double eps_old[4], const double eps_new[4],
                        const ldpmp_facet_state *old, ldpmp_facet_state *s,
-                       double Ehat, double sigma[4], double tangent[16],
-                       ldpmp_facet_stats *stats) {
+                       double Ehat, double d_given, double sigma[4],
+                       double tangent[16], ldpmp_facet_stats *stats) {
   const ldpmp_material *m = w->m;
   const int vd = (m->split == LDPMP_SPLIT_VD);
   const double alpha = m->alpha;
@@ -293,14 +445,7 @@ int ldpmp_facet_finish(const ldpmp_facet_integrator *w, double length,
   eT = sqrt(eD[1] * eD[1] + eD[2] * eD[2]);
 
   /* volumetric part, Eq. 9/13, with the compaction unloading modulus */
-  K = m->E_V;
-  if (m->compaction && old->compacted && old->sigma[0] + old->sigma[1] < 0.0) {
-    double sl;
-    (void)ldpmp_material_compaction_boundary(m, old->epsN_eq_min, &sl);
-    if (isfinite(sl) && sl > K) {
-      K = sl;
-    }
-  }
+  K = ldpmp_facet_step_modulus(m, old);
   sV = old->sig_V_eff + K * (eV - eV_old);
 
   memset(C, 0, sizeof(C));
@@ -357,9 +502,11 @@ int ldpmp_facet_finish(const ldpmp_facet_integrator *w, double length,
         S = T;
         B = dmax(0.0, ldpmp_material_friction_s0(m, sN)); /* Eq. 36/37 */
       }
-      if (solve_damage(S, B, wf, aN, aT, old->wN_max, old->wT_max, old->damage,
-                       &d) &&
-          stats != NULL) {
+      if (!isnan(d_given)) {
+        d = dmin(1.0, dmax(old->damage, d_given)); /* overstress ODE */
+      } else if (solve_damage(S, B, wf, aN, aT, old->wN_max, old->wT_max,
+                              old->damage, &d) &&
+                 stats != NULL) {
         stats->damage_solves++;
       }
     }
@@ -474,6 +621,14 @@ int ldpmp_facet_integrator_create(const ldpmp_material *m,
   } else {
     ldpmp_integrator_options_defaults(&w->opt);
   }
+  if (!(w->opt.overstress_time >= 0.0) || !isfinite(w->opt.overstress_time)) {
+    free(w);
+    return LDPMP_ERROR(LDPMP_EINVAL,
+                       "facet integrator: overstress_time must be >= 0 (got %g s)",
+                       opt->overstress_time);
+  }
+  w->overstress = (kind == LDPMP_INTEGRATOR_CVODE && m->fracture &&
+                   w->opt.overstress_time > 0.0);
   if (!(w->opt.rtol > 0.0) || !(w->opt.atol > 0.0) || w->opt.max_steps <= 0) {
     free(w);
     return LDPMP_ERROR(LDPMP_EINVAL,
@@ -514,6 +669,7 @@ int ldpmp_facet_advance(ldpmp_facet_integrator *w, double length,
   const ldpmp_material *m;
   ldpmp_facet_state s;
   double eD_old[3], eD_new[3], Ehat = 0.0, sig[4], tan_local[16];
+  double d_ode = NAN;
   int i, rc;
 
   if (w == NULL || old == NULL || new_state == NULL || sigma == NULL) {
@@ -541,8 +697,18 @@ int ldpmp_facet_advance(ldpmp_facet_integrator *w, double length,
   if (stats != NULL) {
     stats->advances++;
   }
-  if (w->kind == LDPMP_INTEGRATOR_CVODE && m->chain_count > 0 && dt > 0.0) {
-    rc = ldpmp_facet_cvode_chain(w, eD_old, eD_new, dt, old, &s, &Ehat, stats);
+  if (w->kind == LDPMP_INTEGRATOR_CVODE && dt > 0.0 &&
+      (m->chain_count > 0 || w->overstress)) {
+    ldpmp_facet_step c;
+    for (i = 0; i < 4; i++) {
+      c.eps_old[i] = eps_old[i];
+      c.rate[i] = (eps_new[i] - eps_old[i]) / dt;
+    }
+    c.length = length;
+    c.old = old;
+    c.K = ldpmp_facet_step_modulus(m, old);
+    rc = ldpmp_facet_cvode_chain(w, &c, eD_old, eD_new, dt, old, &s, &Ehat,
+                                 w->overstress ? &d_ode : NULL, stats);
   } else {
     rc = explicit_chain(w, eD_old, eD_new, dt, old, &s, &Ehat);
     if (stats != NULL) {
@@ -550,8 +716,8 @@ int ldpmp_facet_advance(ldpmp_facet_integrator *w, double length,
     }
   }
   if (rc == LDPMP_SUCCESS) {
-    rc = ldpmp_facet_finish(w, length, eps_old, eps_new, old, &s, Ehat, sig,
-                            tangent != NULL ? tan_local : NULL, stats);
+    rc = ldpmp_facet_finish(w, length, eps_old, eps_new, old, &s, Ehat, d_ode,
+                            sig, tangent != NULL ? tan_local : NULL, stats);
   }
   if (rc == LDPMP_SUCCESS) {
     for (i = 0; i < 4; i++) {

@@ -5,6 +5,7 @@
  * CVODE callbacks return 0 (ok), 1 (recoverable: shift factor overflow);
  * CVODE failures become LDPMP_ENUMERIC with the flag name. */
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -18,6 +19,12 @@
 #include "material/facet_impl.h"
 
 typedef struct {
+  const ldpmp_facet_integrator *w;
+  const ldpmp_facet_step *step; /* the step being integrated */
+  int overstress;               /* last unknown is the damage */
+  double inv_tau;               /* 1 / overstress_time */
+  double *grad;                 /* 3M + 1 scratch */
+  sunindextype nchain;          /* 3M */
   SUNContext ctx;
   void *mem;
   N_Vector y;
@@ -33,27 +40,53 @@ typedef struct {
 
 static int rhs_fn(sunrealtype t, N_Vector y, N_Vector ydot, void *user) {
   cvode_ws *ws = user;
-  return ldpmp_facet_chain_rhs(ws->m, t, N_VGetArrayPointer(y), ws->eps_D0,
-                               ws->rate, N_VGetArrayPointer(ydot));
+  double *yv = N_VGetArrayPointer(y), *yd = N_VGetArrayPointer(ydot);
+  int rc = 0;
+  if (ws->nchain > 0) {
+    rc = ldpmp_facet_chain_rhs(ws->m, t, yv, ws->eps_D0, ws->rate, yd);
+  }
+  if (rc == 0 && ws->overstress) {
+    double phi = ldpmp_facet_overstress(ws->w, ws->step, t, yv, NULL);
+    if (!isfinite(phi)) {
+      return 1;
+    }
+    yd[ws->nchain] = phi > 0.0 ? phi * ws->inv_tau : 0.0;
+  }
+  return rc;
 }
 
 static int jac_fn(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J,
                   void *user, N_Vector t1, N_Vector t2, N_Vector t3) {
   cvode_ws *ws = user;
+  const sunindextype nc = ws->nchain;
+  double *yv = N_VGetArrayPointer(y);
   sunindextype i, j;
-  int rc;
+  int rc = 0;
   (void)fy;
   (void)t1;
   (void)t2;
   (void)t3;
-  rc = ldpmp_facet_chain_jac(ws->m, t, N_VGetArrayPointer(y), ws->eps_D0,
-                             ws->rate, ws->jac);
-  if (rc != 0) {
-    return rc;
+  if (nc > 0) {
+    rc = ldpmp_facet_chain_jac(ws->m, t, yv, ws->eps_D0, ws->rate, ws->jac);
+    if (rc != 0) {
+      return rc;
+    }
   }
-  for (i = 0; i < ws->n; i++) {
-    for (j = 0; j < ws->n; j++) {
-      SM_ELEMENT_D(J, i, j) = ws->jac[i * ws->n + j];
+  for (i = 0; i < nc; i++) {
+    for (j = 0; j < nc; j++) {
+      SM_ELEMENT_D(J, i, j) = ws->jac[i * nc + j];
+    }
+  }
+  if (ws->overstress) {
+    double phi = ldpmp_facet_overstress(ws->w, ws->step, t, yv, ws->grad);
+    if (!isfinite(phi)) {
+      return 1;
+    }
+    for (i = 0; i < nc; i++) {
+      SM_ELEMENT_D(J, i, nc) = 0.0; /* the chain does not see damage */
+    }
+    for (j = 0; j <= nc; j++) {
+      SM_ELEMENT_D(J, nc, j) = phi > 0.0 ? ws->grad[j] * ws->inv_tau : 0.0;
     }
   }
   return 0;
@@ -64,8 +97,10 @@ static void quiet_err(int code, const char *module, const char *function,
   (void)code;
   (void)module;
   (void)function;
-  (void)msg;
   (void)user; /* errors are reported through the return flag */
+  if (getenv("LDPMP_CVODE_DEBUG") != NULL) {
+    fprintf(stderr, "cvode: %s\n", msg);
+  }
 }
 
 void ldpmp_facet_cvode_destroy(ldpmp_facet_integrator *w) {
@@ -90,6 +125,7 @@ void ldpmp_facet_cvode_destroy(ldpmp_facet_integrator *w) {
     SUNContext_Free(&ws->ctx);
   }
   free(ws->jac);
+  free(ws->grad);
   free(ws);
   w->cvode = NULL;
 }
@@ -103,9 +139,13 @@ int ldpmp_facet_cvode_create(ldpmp_facet_integrator *w) {
   }
   w->cvode = ws;
   ws->m = w->m;
-  ws->n = (sunindextype)(3 * w->m->chain_count);
+  ws->w = w;
+  ws->overstress = w->overstress;
+  ws->inv_tau = w->overstress ? 1.0 / w->opt.overstress_time : 0.0;
+  ws->nchain = (sunindextype)(3 * w->m->chain_count);
+  ws->n = ws->nchain + (ws->overstress ? 1 : 0);
   if (ws->n == 0) {
-    return LDPMP_SUCCESS; /* no Maxwell unit: nothing to integrate */
+    return LDPMP_SUCCESS; /* no Maxwell unit, no damage ODE */
   }
 #if SUNDIALS_VERSION_MAJOR >= 7
   flag = SUNContext_Create(SUN_COMM_NULL, &ws->ctx);
@@ -117,9 +157,10 @@ int ldpmp_facet_cvode_create(ldpmp_facet_integrator *w) {
     goto fail;
   }
   ws->jac = malloc(sizeof(double) * (size_t)(ws->n * ws->n));
+  ws->grad = malloc(sizeof(double) * (size_t)(ws->n + 1));
   ws->y = N_VNew_Serial(ws->n, ws->ctx);
   ws->A = SUNDenseMatrix(ws->n, ws->n, ws->ctx);
-  if (ws->jac == NULL || ws->y == NULL || ws->A == NULL) {
+  if (ws->jac == NULL || ws->grad == NULL || ws->y == NULL || ws->A == NULL) {
     what = "allocation";
     goto fail;
   }
@@ -152,10 +193,11 @@ fail:
   return LDPMP_ERROR(LDPMP_ENOMEM, "cvode: %s failed", what);
 }
 
-int ldpmp_facet_cvode_chain(ldpmp_facet_integrator *w, const double eps_D_old[3],
-                            const double eps_D_new[3], double dt,
-                            const ldpmp_facet_state *old, ldpmp_facet_state *s,
-                            double *Ehat, ldpmp_facet_stats *stats) {
+int ldpmp_facet_cvode_chain(ldpmp_facet_integrator *w, const ldpmp_facet_step *c,
+                            const double eps_D_old[3], const double eps_D_new[3],
+                            double dt, const ldpmp_facet_state *old,
+                            ldpmp_facet_state *s, double *Ehat, double *d_end,
+                            ldpmp_facet_stats *stats) {
   cvode_ws *ws = w->cvode;
   const ldpmp_material *m = w->m;
   double *y, t = 0.0, h0, sD[3], g;
@@ -164,6 +206,7 @@ int ldpmp_facet_cvode_chain(ldpmp_facet_integrator *w, const double eps_D_old[3]
   size_t mu;
   int i, flag;
 
+  ws->step = c;
   for (i = 0; i < 3; i++) {
     ws->eps_D0[i] = eps_D_old[i];
     ws->rate[i] = (eps_D_new[i] - eps_D_old[i]) / dt;
@@ -173,6 +216,9 @@ int ldpmp_facet_cvode_chain(ldpmp_facet_integrator *w, const double eps_D_old[3]
     for (i = 0; i < 3; i++) {
       y[3 * mu + i] = old->sig_mu[mu][i];
     }
+  }
+  if (ws->overstress) {
+    y[ws->nchain] = old->damage;
   }
   flag = CVodeReInit(ws->mem, 0.0, ws->y);
   if (flag == CV_SUCCESS) {
@@ -214,6 +260,9 @@ int ldpmp_facet_cvode_chain(ldpmp_facet_integrator *w, const double eps_D_old[3]
     }
   }
   s->h_last = hlast;
+  if (d_end != NULL) {
+    *d_end = ws->overstress ? y[ws->nchain] : NAN;
+  }
   for (i = 0; i < 3; i++) {
     sD[i] = m->E_long_eff * eps_D_new[i];
     for (mu = 0; mu < m->chain_count; mu++) {

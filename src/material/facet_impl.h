@@ -15,6 +15,7 @@ struct ldpmp_facet_integrator {
   double inv_E[LDPMP_CHAIN_MAX];     /* 1/E_mu */
   double inv_theta[LDPMP_CHAIN_MAX]; /* 1/theta_mu */
   size_t state_bytes; /* bytes of a state that carry information */
+  int overstress;     /* cvode + fracture + overstress_time > 0 */
 };
 
 /* 1/a_sigma(s) = sigma_D0 sinh(s/sigma_D0)/s (Eq. 12 inverted) at the
@@ -48,21 +49,52 @@ void ldpmp_facet_dev_strain(const ldpmp_material *m, const double eps[4],
  * and friction boundaries, crack/creep strains, energies, tangent. s holds
  * old history and the NEW unit stresses sig_mu and their total sig_D_eff
  * (long-term unit included) on entry. Ehat = dsigma_D /
- * deps_D of the chain over the step (Eq. 15, long-term unit included). */
+ * deps_D of the chain over the step (Eq. 15, long-term unit included).
+ * d_given: NaN = solve the rate-independent return for d; otherwise the
+ * damage at the step end from the overstress ODE. */
 int ldpmp_facet_finish(const ldpmp_facet_integrator *w, double length,
                        const double eps_old[4], const double eps_new[4],
                        const ldpmp_facet_state *old, ldpmp_facet_state *s,
-                       double Ehat, double sigma[4], double tangent[16],
-                       ldpmp_facet_stats *stats);
+                       double Ehat, double d_given, double sigma[4],
+                       double tangent[16], ldpmp_facet_stats *stats);
+
+/* d sigma_t0 / d omega of the rationalised Eq. 30 (Pa/rad). */
+double ldpmp_facet_strength_t0_domega(const ldpmp_material *m, double omega);
+
+/* One facet step seen from inside an ODE solver: eps(tau) = eps_old +
+ * rate tau for tau in [0, dt]. */
+typedef struct {
+  double eps_old[4];
+  double rate[4];
+  double length;
+  const ldpmp_facet_state *old;
+  double K; /* volumetric modulus of the step */
+} ldpmp_facet_step;
+
+/* Volumetric modulus of a step from the old state (compaction unloading). */
+double ldpmp_facet_step_modulus(const ldpmp_material *m,
+                                const ldpmp_facet_state *old);
+
+/* Overstress of the fracture/friction boundary at time tau for unit
+ * stresses y[0..3M-1] and damage d = y[3M]:
+ *   phi = ((1-d) S - B exp(-w_max(d)/w_f)) / f_t
+ * (S, B of the return mapping, history of the step start). grad (may be
+ * NULL) receives d phi / d y (3M + 1 entries). */
+double ldpmp_facet_overstress(const ldpmp_facet_integrator *w,
+                              const ldpmp_facet_step *c, double tau,
+                              const double *y, double *grad);
 
 /* CVODE adapter (facet_cvode.c). */
 int ldpmp_facet_cvode_create(ldpmp_facet_integrator *w);
 void ldpmp_facet_cvode_destroy(ldpmp_facet_integrator *w);
-/* Integrate the chain from old->sig_mu over dt into s->sig_mu; sets
- * s->h_last and *Ehat (Eq. 15 at the end-of-step shift factor). */
-int ldpmp_facet_cvode_chain(ldpmp_facet_integrator *w, const double eps_D_old[3],
-                            const double eps_D_new[3], double dt,
-                            const ldpmp_facet_state *old, ldpmp_facet_state *s,
-                            double *Ehat, ldpmp_facet_stats *stats);
+/* Integrate the chain from old->sig_mu over dt into s->sig_mu (and, if
+ * d_end != NULL, the damage as the overstress ODE from old->damage); sets
+ * s->h_last, s->sig_D_eff and *Ehat (Eq. 15 at the end-of-step shift
+ * factor). */
+int ldpmp_facet_cvode_chain(ldpmp_facet_integrator *w, const ldpmp_facet_step *c,
+                            const double eps_D_old[3], const double eps_D_new[3],
+                            double dt, const ldpmp_facet_state *old,
+                            ldpmp_facet_state *s, double *Ehat, double *d_end,
+                            ldpmp_facet_stats *stats);
 
 #endif
