@@ -66,8 +66,9 @@ tests_test_input_SOURCES = tests/test_input.c
 tests_test_input_LDADD = libldpmp.la $(LDPMP_DEPS_LIBS)
 tests_test_fuzz_replay_SOURCES = tests/fuzz/replay.c tests/fuzz/fuzz_input.c
 tests_test_fuzz_replay_LDADD = libldpmp.la $(LDPMP_DEPS_LIBS)
-TESTS += tests/test_core tests/test_input tests/test_fuzz_replay tests/test_cli.sh
-EXTRA_DIST += tests/test_cli.sh
+TESTS += tests/test_core tests/test_input tests/test_fuzz_replay tests/test_cli.sh \
+	tests/test_input_docs.sh
+EXTRA_DIST += tests/test_cli.sh tests/test_input_docs.sh scripts/gen-input-docs scripts/build
 
 include $(srcdir)/src/material/local.mk
 include $(srcdir)/src/geometry/local.mk

@@ -115,6 +115,11 @@ int ldpmp_input_error(const ldpmp_input *in, const char *path,
 void ldpmp_input_print_schema(FILE *f, const ldpmp_key *schema,
                               const char *prefix, int markdown);
 
+/** Make every later ldpmp_input_print_schema() call print markdown
+ *  (used by `ldpmp --markdown <command> --help-input` to generate
+ *  docs/input.md). */
+void ldpmp_input_set_schema_markdown(int markdown);
+
 /** Write the validated input back (all declared keys, defaults filled) in
  *  libconfig syntax; for round trips and for recording a run's settings. */
 int ldpmp_input_write(const ldpmp_input *in, const char *path);

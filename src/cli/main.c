@@ -4,6 +4,7 @@
 
 #include "config.h"
 #include "ldpmp/core.h"
+#include "ldpmp/input.h"
 #include "cli/commands.h"
 
 /* Subcommands are linked in from src/cli/cmd_<name>.c. Weak references let
@@ -35,6 +36,7 @@ static void usage(FILE *f) {
           "  -V, --version  print the version\n"
           "  -q, --quiet    errors only\n"
           "  -v, --verbose  more detail (debug)\n"
+          "  --markdown     with <command> --help-input: print markdown tables\n"
           "\n"
           "Each command takes a libconfig input file; `ldpmp <command>\n"
           "--help-input` lists every key with type, unit, default and range.\n"
@@ -78,6 +80,10 @@ int main(int argc, char **argv) {
     if (strcmp(a, "-V") == 0 || strcmp(a, "--version") == 0) {
       printf("ldpmp %s\n", PACKAGE_VERSION);
       return LDPMP_EXIT_OK;
+    }
+    if (strcmp(a, "--markdown") == 0) {
+      ldpmp_input_set_schema_markdown(1);
+      continue;
     }
     if (!ldpmp_cli_common_option(a)) {
       fprintf(stderr, "ldpmp: unknown option '%s'\n\n", a);

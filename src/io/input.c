@@ -792,6 +792,13 @@ static void print_keys(FILE *f, const ldpmp_key *table, const char *prefix,
     char range[256] = "";
     if (k->type == LDPMP_KEY_ENUM && k->choices) {
       snprintf(range, sizeof range, "%s", k->choices);
+      if (markdown) { /* '|' would split a markdown table cell */
+        for (char *c = range; *c; c++) {
+          if (*c == '|') {
+            *c = '/';
+          }
+        }
+      }
     } else if (k->range) {
       snprintf(range, sizeof range, "%s", k->range);
     }
@@ -814,8 +821,15 @@ static void print_keys(FILE *f, const ldpmp_key *table, const char *prefix,
   }
 }
 
+static int schema_markdown_override = 0;
+
+void ldpmp_input_set_schema_markdown(int markdown) {
+  schema_markdown_override = markdown;
+}
+
 void ldpmp_input_print_schema(FILE *f, const ldpmp_key *schema,
                               const char *prefix, int markdown) {
+  markdown = markdown || schema_markdown_override;
   if (markdown) {
     fprintf(f, "| key | type | unit | default | range / choices | meaning |\n"
                "|---|---|---|---|---|---|\n");
