@@ -60,12 +60,52 @@ def names(data):
     return set(data.GetArrayName(i) for i in range(data.GetNumberOfArrays()))
 
 
+def writer_checks(tmp):
+    """Files written by tests/test_geometry_vtk (every element type), read
+    back with VTK: values must be bit-identical to what was written."""
+    import numpy as np
+    import xml.etree.ElementTree as ET
+    prog = os.path.join(os.environ.get("top_builddir", "."), "tests", "test_geometry_vtk")
+    d = os.path.join(tmp, "writer")
+    p = subprocess.run([prog, d], capture_output=True, text=True)
+    ok(p.returncode == 0, "test_geometry_vtk wrote its files (exit %d)" % p.returncode)
+    g = read_vtu(os.path.join(d, "tets.vtu"))
+    pts = vtk_to_numpy(g.GetPoints().GetData())
+    conn = [[g.GetCell(c).GetPointId(k) for k in range(4)] for c in range(2)]
+    ok(g.GetNumberOfPoints() == 5 and conn == [[0, 1, 2, 3], [1, 2, 3, 4]]
+       and np.array_equal(pts, np.array([0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 1, 1, 1.0]).reshape(5, 3)),
+       "writer: tetra points and connectivity read back exactly")
+    pd, cd = g.GetPointData(), g.GetCellData()
+    vec = vtk_to_numpy(pd.GetArray("vector"))
+    ok(np.array_equal(vtk_to_numpy(pd.GetArray("scalar")), [0.5, 1.5, 2.5, 3.5, 4.5])
+       and vec.shape == (5, 3) and np.array_equal(vec.ravel(), np.arange(1, 16))
+       and np.array_equal(vtk_to_numpy(pd.GetArray("int32 & <id>")), [-2, -1, 0, 1, 2])
+       and pd.GetArray("int32 & <id>").GetDataType() == vtk.VTK_INT,
+       "writer: Float64 scalar/vector and Int32 point data exact (escaped name)")
+    ok(np.array_equal(vtk_to_numpy(cd.GetArray("volume")), [1 / 6.0, 1 / 3.0])
+       and np.array_equal(vtk_to_numpy(cd.GetArray("id64")), [10000000000, -7])
+       and np.array_equal(vtk_to_numpy(cd.GetArray("pair")), [[3, 4], [5, 6]])
+       and np.array_equal(vtk_to_numpy(cd.GetArray("kind")), [0, 1]),
+       "writer: Float64, Int64, 2-component size_t and UInt8 cell data exact")
+    t = read_vtu(os.path.join(d, "tris.vtu"))
+    ok(t.GetNumberOfCells() == 2 and t.GetCellType(1) == vtk.VTK_TRIANGLE
+       and [t.GetCell(1).GetPointId(k) for k in range(3)] == [3, 4, 5],
+       "writer: implicit triangle connectivity")
+    root = ET.parse(os.path.join(d, "series.pvd")).getroot()
+    sets = [(float(e.get("timestep")), int(e.get("part")), e.get("file"))
+            for e in root.iter("DataSet")]
+    readable = all(read_vtu(os.path.join(d, f)).GetNumberOfPoints() > 0 for _, _, f in sets)
+    ok(root.get("type") == "Collection" and sets == [(0.0, 0, "tets.vtu"), (2.5, 0, "tris.vtu"),
+                                                     (2.5, 1, "verts.vtu")] and readable,
+       "writer: series.pvd lists 3 datasets at 2 times, each readable")
+
+
 def main():
     ldpmp = os.environ.get("LDPMP")
     if not ldpmp or not os.path.exists(ldpmp):
         print("1..0 # SKIP $LDPMP not set")
         return 0
-    print("1..%d" % (13 + 2 * len(BAD)))
+    print("1..%d" % (13 + 2 * len(BAD) + 6))
     tmp = tempfile.mkdtemp(prefix="ldpmp-vtk-")
     cfg = os.path.join(tmp, "beam.cfg")
     with open(cfg, "w") as f:
@@ -152,6 +192,7 @@ def main():
            "bad input (%s): exit %d, message names %s: %s"
            % (label, p.returncode, key, p.stderr.strip().replace("\n", " ")[:160]))
         ok(not os.path.exists(bout), "bad input (%s): nothing written" % label)
+    writer_checks(tmp)
     shutil.rmtree(tmp, ignore_errors=True)
     return 1 if failed else 0
 

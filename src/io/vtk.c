@@ -363,9 +363,11 @@ int ldpmp_pvd_add(ldpmp_pvd *p, double time, int part, const char *file) {
     return LDPMP_ERROR(LDPMP_EIO, "pvd: cannot create '%s': %s", tmp,
                        strerror(errno));
   }
-  fprintf(f, "<?xml version=\"1.0\"?>\n"
-             "<VTKFile type=\"Collection\" version=\"0.1\" "
-             "byte_order=\"LittleEndian\">\n  <Collection>\n");
+  fprintf(f,
+          "<?xml version=\"1.0\"?>\n"
+          "<VTKFile type=\"Collection\" version=\"0.1\" "
+          "byte_order=\"%s\">\n  <Collection>\n",
+          little_endian() ? "LittleEndian" : "BigEndian");
   for (size_t k = 0; k < p->n; k++) {
     char nm[4096];
     fprintf(f,
