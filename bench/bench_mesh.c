@@ -2,6 +2,8 @@
  * about 1k, 10k and 100k particles (box, Fuller 1..4 mm, fraction 0.3),
  * split into placement, surface nodes, Delaunay and tessellation, against
  * Qhull's own Delaunay time on the same points measured in the same run.
+ * The machine may be shared: sizes up to 10k are repeated 3 times and the
+ * fastest run of the pipeline and of Qhull are compared (100k: once).
  * Prints a table and writes bench_mesh.csv in the current folder.
  * LDPMP_BENCH_MESH_MAX=N limits the largest size (default 100000). */
 #define _POSIX_C_SOURCE 200809L
@@ -63,21 +65,32 @@ int main(void) {
     double L = cbrt(sizes[s] / per_m3);
     ldpmp_specimen spec = {LDPMP_SPECIMEN_BOX, {L, L, L}, 0, 0};
     ldpmp_mesh *m = NULL;
-    ldpmp_geometry_stats st;
-    double t0 = ldpmp_geometry_now();
-    int rc = ldpmp_geometry_generate(&spec, &o, &m, &st);
-    double total = ldpmp_geometry_now() - t0;
-    if (rc) {
-      fprintf(stderr, "bench_mesh: %s\n", ldpmp_error_message());
-      return 1;
+    ldpmp_geometry_stats st, best;
+    double total = INFINITY, tq = INFINITY;
+    int reps = sizes[s] <= 1e4 ? 3 : 1;
+    for (int r = 0; r < reps; r++) {
+      ldpmp_mesh_destroy(&m);
+      double t0 = ldpmp_geometry_now();
+      int rc = ldpmp_geometry_generate(&spec, &o, &m, &st);
+      double t = ldpmp_geometry_now() - t0;
+      if (rc) {
+        fprintf(stderr, "bench_mesh: %s\n", ldpmp_error_message());
+        return 1;
+      }
+      if (t < total) {
+        total = t;
+        best = st;
+      }
+      double tqr = 0;
+      rc = ldpmp_geometry_qhull_only(m->node_x, m->node_count, &tqr);
+      if (rc) {
+        fprintf(stderr, "bench_mesh: %s\n", ldpmp_error_message());
+        return 1;
+      }
+      tq = tqr < tq ? tqr : tq;
     }
+    st = best;
     double peak = peak_rss_bytes();
-    double tq = 0;
-    rc = ldpmp_geometry_qhull_only(m->node_x, m->node_count, &tq);
-    if (rc) {
-      fprintf(stderr, "bench_mesh: %s\n", ldpmp_error_message());
-      return 1;
-    }
     double bpf = peak / (double)m->facet_count;
     printf("%9zu %8zu %8zu %9zu | %8.3f %8.3f %8.3f %8.3f %8.3f | %8.3f %7.2f "
            "| %9.1f %8.0f\n",
