@@ -126,6 +126,12 @@ double ldpmp_material_friction_s0(const ldpmp_material *m, double sigma_N);
 double ldpmp_material_compaction_boundary(const ldpmp_material *m,
                                           double eps_Neq, double *slope);
 
+/** Longest facet (m) whose softening does not snap back under strain
+ *  control, estimated as E_D min(G_ft/f_t^2, G_fs/f_s^2) (pure tension with
+ *  eps_V = 0, pure shear); longer facets dissipate more than G_f per unit
+ *  area (docs/formulation.md). INFINITY without fracture. */
+double ldpmp_material_snapback_length(const ldpmp_material *m);
+
 /** Per-facet state: plain, fixed size, memcpy-able. Stresses are
  *  "effective" (undamaged) where so noted. */
 typedef struct {

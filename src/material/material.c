@@ -273,3 +273,13 @@ double ldpmp_material_compaction_boundary(const ldpmp_material *m,
   }
   return -m->f_Nc0 + m->H_c0 * span * log(den / span); /* Eq. 34 */
 }
+
+double ldpmp_material_snapback_length(const ldpmp_material *m) {
+  double a, b;
+  if (!m->fracture) {
+    return INFINITY;
+  }
+  a = m->G_ft / (m->f_t * m->f_t);
+  b = m->G_fs / (m->f_s * m->f_s);
+  return m->E_D * (a < b ? a : b);
+}
