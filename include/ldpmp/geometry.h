@@ -153,7 +153,10 @@ int ldpmp_psd_sample(const ldpmp_particles_options *opt, double target_volume,
 /**
  * Random sequential addition of particles of the given diameters (in the
  * given order, normally descending) into the specimen.
- * @param[out] centres 3*placed (m), malloc'ed; @param[out] placed count.
+ * @param[out] centres 3*placed (m), malloc'ed; centre k belongs to
+ *             diameters[k] (placement stops at the first particle that finds
+ *             no room, so the placed ones are the first *placed).
+ * @param[out] placed count.
  * Fails with LDPMP_EFAILED unless opt->allow_shortfall.
  */
 int ldpmp_geometry_place(const ldpmp_specimen *spec,

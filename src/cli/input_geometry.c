@@ -85,6 +85,11 @@ int ldpmp_cli_read_geometry(const ldpmp_input *in, ldpmp_specimen *spec,
                 : shape == 2 ? LDPMP_SPECIMEN_NOTCHED
                              : LDPMP_SPECIMEN_BOX;
   if (spec->shape == LDPMP_SPECIMEN_CYLINDER) {
+    if (ldpmp_input_has(in, "specimen.size")) {
+      return ldpmp_input_error(in, "specimen.size",
+                               "not used for shape = \"cylinder\": give "
+                               "diameter and height");
+    }
     if (!ldpmp_input_has(in, "specimen.diameter")) {
       return ldpmp_input_error(in, "specimen.diameter",
                                "missing (required for shape = \"cylinder\")");
@@ -96,6 +101,14 @@ int ldpmp_cli_read_geometry(const ldpmp_input *in, ldpmp_specimen *spec,
     spec->size[0] = spec->size[1] = ldpmp_input_real(in, "specimen.diameter");
     spec->size[2] = ldpmp_input_real(in, "specimen.height");
   } else {
+    const char *cyl_only[2] = {"specimen.diameter", "specimen.height"};
+    for (int k = 0; k < 2; k++) {
+      if (ldpmp_input_has(in, cyl_only[k])) {
+        return ldpmp_input_error(in, cyl_only[k],
+                                 "only for shape = \"cylinder\"; use size = "
+                                 "[Lx, Ly, Lz]");
+      }
+    }
     if (ldpmp_input_count(in, "specimen.size") != 3) {
       return ldpmp_input_error(in, "specimen.size",
                                "missing: expected [Lx, Ly, Lz] in m");
@@ -115,6 +128,15 @@ int ldpmp_cli_read_geometry(const ldpmp_input *in, ldpmp_specimen *spec,
     }
     spec->notch_width = ldpmp_input_real(in, "specimen.notch_width");
     spec->notch_depth = ldpmp_input_real(in, "specimen.notch_depth");
+  } else {
+    const char *notch_only[2] = {"specimen.notch_width",
+                                 "specimen.notch_depth"};
+    for (int k = 0; k < 2; k++) {
+      if (ldpmp_input_has(in, notch_only[k])) {
+        return ldpmp_input_error(in, notch_only[k],
+                                 "only for shape = \"notched\"");
+      }
+    }
   }
   o->d_min = ldpmp_input_real(in, "particles.d_min");
   o->d_max = ldpmp_input_real(in, "particles.d_max");
