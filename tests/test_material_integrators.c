@@ -315,13 +315,63 @@ static void test_overstress_convergence(void) {
          "J/m^3)", diss[0], diss[1], diss[2]);
 }
 
+/* explicit tangent = finite differences where it is consistent
+ * (viscoelastic chain with a frozen shift factor; compaction boundary) */
+static void test_tangent(void) {
+  ldpmp_material m;
+  ldpmp_facet_integrator *w = NULL;
+  ldpmp_facet_state s0, s1, tmp;
+  double e0[4], e1[4], sig[4], tan[16], sp[4], sm[4], ep[4], worst;
+  int reg, a, b;
+  for (reg = 0; reg < 2; reg++) {
+    eyring_chain(&m, 0);
+    if (reg == 1) {
+      m.compaction = 1;
+      m.f_Nc0 = 80e6;
+      m.H_c0 = 0.3e9;
+      m.eps_Ncf = 0.2;
+    }
+    ldpmp_material_finalize(&m, NULL);
+    ldpmp_facet_integrator_create(&m, LDPMP_INTEGRATOR_EXPLICIT, NULL, &w);
+    ldpmp_facet_state_init(&m, &s0);
+    set_eps(e0, 0, 0, 0, 0);
+    if (reg == 0) {
+      set_eps(e1, 1e-3, 3e-3, 2e-3, -1e-3);
+    } else {
+      set_eps(e1, -0.02, -0.025, 2e-3, -1e-3);
+    }
+    ldpmp_facet_advance(w, 1e-4, e0, e1, 0.3, &s0, &s1, sig, tan, NULL);
+    memcpy(e0, e1, sizeof(e0));
+    e1[1] *= 1.01;
+    e1[2] += 1e-4;
+    ldpmp_facet_advance(w, 1e-4, e0, e1, 0.3, &s1, &tmp, sig, tan, NULL);
+    worst = 0.0;
+    for (b = 0; b < 4; b++) {
+      double h = 1e-8;
+      memcpy(ep, e1, sizeof(ep));
+      ep[b] += h;
+      ldpmp_facet_advance(w, 1e-4, e0, ep, 0.3, &s1, &tmp, sp, NULL, NULL);
+      ep[b] -= 2 * h;
+      ldpmp_facet_advance(w, 1e-4, e0, ep, 0.3, &s1, &tmp, sm, NULL, NULL);
+      for (a = 0; a < 4; a++) {
+        worst = fmax(worst, fabs((sp[a] - sm[a]) / (2 * h) - tan[a * 4 + b]) / m.E_V);
+      }
+    }
+    tap_ok(worst < 1e-6, "explicit tangent = finite differences (%s): max err "
+                         "%.2g of E_V",
+           reg ? "on the compaction boundary" : "Eyring chain", worst);
+    ldpmp_facet_integrator_destroy(&w);
+  }
+}
+
 int main(void) {
-  tap_plan(2 + 4 + 4 + 7 + 3 + 3);
+  tap_plan(2 + 4 + 4 + 7 + 3 + 3 + 2);
   test_jacobian();
   test_agreement(0);
   test_agreement(1);
   test_api();
   test_overstress_gradient();
   test_overstress_convergence();
+  test_tangent();
   return tap_done();
 }

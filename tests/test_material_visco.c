@@ -77,6 +77,18 @@ static void test_elastic_constants(void) {
   tap_ok(ldpmp_material_finalize(&m, NULL) == 0 &&
              fabs(m.nu - 0.75 / 4.25) < 1e-15,
          "classical split: affine nu = (1-alpha)/(4+alpha) = %g", m.nu);
+  {
+    drv d;
+    double e[4];
+    set_eps(e, 0.9e-3, 0.4e-3, -0.3e-3, 0.2e-3); /* eps_V is ignored */
+    drv_init(&d, &m, LDPMP_INTEGRATOR_EXPLICIT, 0, 0, 1e-3);
+    drv_strain(&d, e, 0.0);
+    tap_ok(fabs(d.sig[0] + d.sig[1] - m.E * 0.4e-3) < 1e-3 &&
+               fabs(d.sig[2] + 0.25 * m.E * 0.3e-3) < 1e-3 &&
+               fabs(d.sig[3] - 0.25 * m.E * 0.2e-3) < 1e-3,
+           "classical split: sigma_N = E0 eps_N, sigma_T = alpha E0 eps_T");
+    drv_free(&d);
+  }
 }
 
 static void test_relaxation(int k) {
@@ -274,7 +286,7 @@ static void test_validation(void) {
 
 int main(void) {
   int k;
-  tap_plan(10 + 2 * 8 + 10);
+  tap_plan(11 + 2 * 8 + 10);
   test_elastic_constants();
   for (k = 0; k < 2; k++) {
     test_relaxation(k);
