@@ -3,7 +3,7 @@
  * split into placement, surface nodes, Delaunay and tessellation, against
  * Qhull's own Delaunay time on the same points measured in the same run.
  * The machine may be shared: sizes up to 10k are repeated 3 times and the
- * fastest run of the pipeline and of Qhull are compared (100k: once).
+ * fastest run of the pipeline and of Qhull are compared (100k: twice).
  * Prints a table and writes bench_mesh.csv in the current folder.
  * LDPMP_BENCH_MESH_MAX=N limits the largest size (default 100000). */
 #define _POSIX_C_SOURCE 200809L
@@ -67,7 +67,7 @@ int main(void) {
     ldpmp_mesh *m = NULL;
     ldpmp_geometry_stats st, best;
     double total = INFINITY, tq = INFINITY;
-    int reps = sizes[s] <= 1e4 ? 3 : 1;
+    int reps = sizes[s] <= 1e4 ? 3 : 2;
     for (int r = 0; r < reps; r++) {
       ldpmp_mesh_destroy(&m);
       double t0 = ldpmp_geometry_now();
