@@ -159,6 +159,7 @@ int main(void) {
   printf("# (16 units = the PEEK chain size; the issue asks for 1, 4 and 8)\n");
   printf("%-8s %-6s %-10s %14s %12s %14s %18s\n", "regime", "units", "integrator",
          "updates/s", "ns/update", "cvode st/upd", "explicit/exps");
+  double t_upd[2][4], t_exp[2][4];
   for (cr = 0; cr < 2; cr++) {
     for (u = 0; u < 4; u++) {
       double ex, cv, texp;
@@ -166,6 +167,8 @@ int main(void) {
       make_material(&m, units[u], cr);
       texp = exps_per_update_time(&m, n_ex);
       ex = updates_per_second(&m, LDPMP_INTEGRATOR_EXPLICIT, cr, n_ex, &st);
+      t_upd[cr][u] = 1.0 / ex;
+      t_exp[cr][u] = texp;
       printf("%-8s %-6zu %-10s %14.4g %12.1f %14s %18.2f\n",
              cr ? "cracking" : "visco", units[u], "explicit", ex, 1e9 / ex, "-",
              (1.0 / ex) / texp);
@@ -177,6 +180,13 @@ int main(void) {
   }
   printf("# explicit/exps = CPU time of one explicit update / CPU time of its M\n"
          "#   exponentials alone (expm1, same arguments); target <= 2\n");
+  for (cr = 0; cr < 2; cr++) {
+    printf("%s: marginal cost of a unit (1 -> 16 units) / cost of one exponential"
+           " = %.2f; fixed cost of an update = %.0f ns\n",
+           cr ? "cracking" : "visco",
+           ((t_upd[cr][3] - t_upd[cr][0]) / 15.0) / ((t_exp[cr][3] - t_exp[cr][0]) / 15.0),
+           1e9 * (t_upd[cr][0] - t_exp[cr][0]));
+  }
 
   /* accuracy 1e-6 on the nonlinear ramp-and-hold history, 4 Eyring units */
   {
