@@ -204,7 +204,7 @@ int ldpmp_facet_cvode_chain(ldpmp_facet_integrator *w, const ldpmp_facet_step *c
   long nst = 0, nfe = 0, nje = 0, netf = 0, ncf = 0;
   sunrealtype hlast = 0.0;
   size_t mu;
-  int i, flag;
+  int i, flag, attempt;
 
   ws->step = c;
   for (i = 0; i < 3; i++) {
@@ -220,31 +220,52 @@ int ldpmp_facet_cvode_chain(ldpmp_facet_integrator *w, const ldpmp_facet_step *c
   if (ws->overstress) {
     y[ws->nchain] = old->damage;
   }
-  flag = CVodeReInit(ws->mem, 0.0, ws->y);
-  if (flag == CV_SUCCESS) {
-    h0 = old->h_last;
-    if (!(h0 > 0.0) || h0 > dt) {
-      h0 = 0.0; /* let CVODE estimate */
+  h0 = old->h_last;
+  if (!(h0 > 0.0) || h0 > dt) {
+    h0 = 0.0; /* let CVODE estimate */
+  }
+  /* first try from the facet's last internal step; if that start fails
+   * (e.g. a macro step much longer or a load jump: the error test fails
+   * repeatedly at t = 0), retry once with CVODE's own initial step */
+  for (attempt = 0; attempt < 2; attempt++) {
+    if (attempt == 1) {
+      for (mu = 0; mu < m->chain_count; mu++) {
+        for (i = 0; i < 3; i++) {
+          y[3 * mu + i] = old->sig_mu[mu][i];
+        }
+      }
+      if (ws->overstress) {
+        y[ws->nchain] = old->damage;
+      }
+      h0 = 0.0;
     }
-    flag = CVodeSetInitStep(ws->mem, h0);
-  }
-  if (flag == CV_SUCCESS) {
-    flag = CVodeSetStopTime(ws->mem, dt);
-  }
-  if (flag == CV_SUCCESS) {
-    flag = CVode(ws->mem, dt, ws->y, &t, CV_NORMAL);
-  }
-  (void)CVodeGetNumSteps(ws->mem, &nst);
-  (void)CVodeGetNumRhsEvals(ws->mem, &nfe);
-  (void)CVodeGetNumJacEvals(ws->mem, &nje);
-  (void)CVodeGetNumErrTestFails(ws->mem, &netf);
-  (void)CVodeGetNumNonlinSolvConvFails(ws->mem, &ncf);
-  (void)CVodeGetLastStep(ws->mem, &hlast);
-  if (stats != NULL) {
-    stats->steps += nst;
-    stats->rhs_evals += nfe;
-    stats->jac_evals += nje;
-    stats->failures += netf + ncf;
+    t = 0.0;
+    flag = CVodeReInit(ws->mem, 0.0, ws->y);
+    if (flag == CV_SUCCESS) {
+      flag = CVodeSetInitStep(ws->mem, h0);
+    }
+    if (flag == CV_SUCCESS) {
+      flag = CVodeSetStopTime(ws->mem, dt);
+    }
+    if (flag == CV_SUCCESS) {
+      flag = CVode(ws->mem, dt, ws->y, &t, CV_NORMAL);
+    }
+    (void)CVodeGetNumSteps(ws->mem, &nst);
+    (void)CVodeGetNumRhsEvals(ws->mem, &nfe);
+    (void)CVodeGetNumJacEvals(ws->mem, &nje);
+    (void)CVodeGetNumErrTestFails(ws->mem, &netf);
+    (void)CVodeGetNumNonlinSolvConvFails(ws->mem, &ncf);
+    (void)CVodeGetLastStep(ws->mem, &hlast);
+    if (stats != NULL) {
+      stats->steps += nst;
+      stats->rhs_evals += nfe;
+      stats->jac_evals += nje;
+      stats->failures += netf + ncf;
+    }
+    if (flag >= 0 || h0 == 0.0 ||
+        (flag != CV_ERR_FAILURE && flag != CV_CONV_FAILURE)) {
+      break;
+    }
   }
   if (flag < 0) {
     return LDPMP_ERROR(LDPMP_ENUMERIC,

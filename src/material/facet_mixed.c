@@ -3,7 +3,7 @@
 #include <math.h>
 #include <string.h>
 
-#include "ldpmp/material.h"
+#include "material/facet_impl.h"
 
 /* Solve the n x n system A x = b in place (partial pivoting); 0 if ok. */
 static int small_solve(int n, double *A, double *b) {
@@ -73,6 +73,7 @@ int ldpmp_facet_advance_mixed(ldpmp_facet_integrator *w, double length,
                               ldpmp_facet_stats *stats, int *iterations) {
   int idx[4], n = 0, a, b, it, rc;
   double tan[16], S[4], dS[16], A[16], r[4], scale = 0.0, rnorm = 0.0;
+  double tol = 1e-11;
   for (a = 0; a < 4; a++) {
     if (stress_controlled[a]) {
       idx[n++] = a;
@@ -87,6 +88,11 @@ int ldpmp_facet_advance_mixed(ldpmp_facet_integrator *w, double length,
                                sigma, NULL, stats);
   }
   scale = fmax(scale, 1.0);
+  /* the stress of CVODE is only as smooth in the strain as its tolerance:
+   * the residual cannot go much below rtol x stress */
+  if (w->kind == LDPMP_INTEGRATOR_CVODE && 10.0 * w->opt.rtol > tol) {
+    tol = 10.0 * w->opt.rtol;
+  }
   for (it = 0; it < 60; it++) {
     double step_norm = 0.0, eps_norm = 0.0;
     rc = ldpmp_facet_advance(w, length, eps_old, eps_new, dt, old, new_state,
@@ -106,7 +112,7 @@ int ldpmp_facet_advance_mixed(ldpmp_facet_integrator *w, double length,
     if (iterations != NULL) {
       *iterations = it;
     }
-    if (rnorm <= 1e-11 * scale) {
+    if (rnorm <= tol * scale) {
       return LDPMP_SUCCESS;
     }
     if (small_solve(n, A, r) != 0) {
@@ -119,7 +125,7 @@ int ldpmp_facet_advance_mixed(ldpmp_facet_integrator *w, double length,
       step_norm = fmax(step_norm, fabs(r[a]));
       eps_norm = fmax(eps_norm, fabs(eps_new[idx[a]]));
     }
-    if (step_norm <= 1e-15 * fmax(eps_norm, 1e-12) && rnorm <= 1e-8 * scale) {
+    if (step_norm <= 1e-15 * fmax(eps_norm, 1e-12) && rnorm <= 1e3 * tol * scale) {
       return LDPMP_SUCCESS;
     }
   }
