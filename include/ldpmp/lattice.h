@@ -64,6 +64,11 @@ typedef struct {
   ldpmp_integrator_kind integrator; /**< facet integrator, default explicit */
   ldpmp_integrator_options integrator_options;
   int threads; /**< OpenMP threads for the facet loop; 0 = runtime default */
+  /** nonzero: on facets with damage > 0 replace the facet law's (secant)
+   *  tangent by forward differences of ldpmp_facet_advance (4 extra
+   *  advances per such facet; non-symmetric; restores fast Newton
+   *  convergence past the peak). Default 1. */
+  int numerical_tangent;
 } ldpmp_lattice_options;
 
 void ldpmp_lattice_options_defaults(ldpmp_lattice_options *o);
@@ -120,6 +125,10 @@ typedef struct {
 int ldpmp_lattice_evaluate(ldpmp_lattice *lat, const double *u, double dt,
                            double *f_int, double *kvalues,
                            ldpmp_lattice_stats *stats);
+
+/** Switch the numerical tangent on damaged facets on (1) or off (0);
+ *  returns the previous setting. */
+int ldpmp_lattice_set_numerical_tangent(ldpmp_lattice *lat, int on);
 
 /** Accept the last trial evaluation as the converged state at u. */
 void ldpmp_lattice_commit(ldpmp_lattice *lat, const double *u);

@@ -171,7 +171,6 @@ typedef struct {
   double rtol_force;   /**< residual tolerance relative to the force scale */
   double atol_force;   /**< absolute residual floor (N); <= 0: automatic
                             (1e-10 E l_mean^2) */
-  double rtol_disp;    /**< increment tolerance relative to |u| */
   int max_iterations;  /**< per (sub)step */
   int max_cuts;        /**< halvings of a step before giving up */
   int line_search;     /**< nonzero: backtracking on |R| */

@@ -114,8 +114,6 @@ const ldpmp_key ldpmp_schema_run_solver[] = {
     {.name = "atol_force", .type = LDPMP_KEY_REAL, .unit = "N", .def = "0",
      .range = "[0, inf)",
      .doc = "absolute residual floor; 0: 1e-10 E l_mean^2"},
-    {.name = "rtol_disp", .type = LDPMP_KEY_REAL, .def = "1e-6",
-     .range = "(0, 1)", .doc = "increment tolerance relative to |u|"},
     {.name = "max_iterations", .type = LDPMP_KEY_INT, .def = "30",
      .range = "[1, 1000]", .doc = "Newton iterations per (sub)step"},
     {.name = "max_cuts", .type = LDPMP_KEY_INT, .def = "8",
@@ -133,6 +131,10 @@ const ldpmp_key ldpmp_schema_run_solver[] = {
      .choices = "tet|volume|cell", .def = "tet",
      .doc = "eps_V: tet = Eq. 4 per tetrahedron; volume = linearised volume "
             "change; cell = per particle cell (less locking near nu = 0.5)"},
+    {.name = "tangent", .type = LDPMP_KEY_ENUM, .choices = "numerical|material",
+     .def = "numerical",
+     .doc = "on damaged facets: forward differences of the facet law "
+            "(consistent, non-symmetric) or the facet law's secant tangent"},
     {.name = "threads", .type = LDPMP_KEY_INT, .def = "0", .range = "[0, 256]",
      .doc = "OpenMP threads of the facet loop (0: OMP_NUM_THREADS/all)"},
     {.name = NULL}};
@@ -226,7 +228,6 @@ int ldpmp_cli_read_run(const ldpmp_input *in, ldpmp_run_config *cfg) {
   so->newton = (ldpmp_newton_kind)ldpmp_input_enum(in, "solver.newton");
   so->rtol_force = ldpmp_input_real(in, "solver.rtol");
   so->atol_force = ldpmp_input_real(in, "solver.atol_force");
-  so->rtol_disp = ldpmp_input_real(in, "solver.rtol_disp");
   so->max_iterations = (int)ldpmp_input_int(in, "solver.max_iterations");
   so->max_cuts = (int)ldpmp_input_int(in, "solver.max_cuts");
   so->line_search = ldpmp_input_bool(in, "solver.line_search");
@@ -238,6 +239,7 @@ int ldpmp_cli_read_run(const ldpmp_input *in, ldpmp_run_config *cfg) {
   lo->volstrain =
       (ldpmp_volstrain_kind)ldpmp_input_enum(in, "solver.volumetric_strain");
   lo->threads = (int)ldpmp_input_int(in, "solver.threads");
+  lo->numerical_tangent = ldpmp_input_enum(in, "solver.tangent") == 0;
   const char *name = ldpmp_input_string(in, "output.name");
   if (!name[0] || strchr(name, '/') || strlen(name) >= sizeof cfg->name) {
     return ldpmp_input_error(in, "output.name",

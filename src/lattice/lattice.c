@@ -67,6 +67,7 @@ void ldpmp_lattice_options_defaults(ldpmp_lattice_options *o) {
   o->integrator = LDPMP_INTEGRATOR_EXPLICIT;
   ldpmp_integrator_options_defaults(&o->integrator_options);
   o->threads = 0;
+  o->numerical_tangent = 1;
 }
 
 static double now_seconds(void) {
@@ -884,6 +885,30 @@ int ldpmp_lattice_evaluate(ldpmp_lattice *L, const double *u, double dt,
           w, M->facet_length[k], L->eps_old + 4 * k, L->eps_new + 4 * k, dt,
           &L->st_old[k], &L->st_new[k], L->sig_new + 4 * k,
           L->tan_new + 16 * k, &L->thread_stats[tid]);
+      if (rc == LDPMP_SUCCESS && L->opt.numerical_tangent &&
+          ldpmp_facet_damage(L->mat, &L->st_new[k]) > 0.0) {
+        /* forward differences of the facet law on a damaged facet */
+        const double *en = L->eps_new + 4 * k;
+        double emax = 0.0;
+        for (int b = 0; b < 4; b++) {
+          emax = fmax(emax, fabs(en[b]));
+        }
+        double h = 1e-7 * fmax(emax, 1e-6);
+        double ep[4], sp[4];
+        ldpmp_facet_state tmp;
+        double *T = L->tan_new + 16 * k;
+        const double *s0 = L->sig_new + 4 * k;
+        for (int b = 0; b < 4 && rc == LDPMP_SUCCESS; b++) {
+          memcpy(ep, en, sizeof ep);
+          ep[b] += h;
+          rc = ldpmp_facet_advance(w, M->facet_length[k], L->eps_old + 4 * k,
+                                   ep, dt, &L->st_old[k], &tmp, sp, NULL,
+                                   &L->thread_stats[tid]);
+          for (int a = 0; a < 4; a++) {
+            T[4 * a + b] = (sp[a] - s0[a]) / h;
+          }
+        }
+      }
       int bad = (rc != LDPMP_SUCCESS);
       for (int q = 0; q < 4 && !bad; q++) {
         bad = !isfinite(L->sig_new[4 * k + q]);
@@ -1037,6 +1062,12 @@ int ldpmp_lattice_evaluate(ldpmp_lattice *L, const double *u, double dt,
     stats->assembly_seconds = now_seconds() - t1;
   }
   return LDPMP_SUCCESS;
+}
+
+int ldpmp_lattice_set_numerical_tangent(ldpmp_lattice *lat, int on) {
+  int old = lat->opt.numerical_tangent;
+  lat->opt.numerical_tangent = on;
+  return old;
 }
 
 void ldpmp_lattice_commit(ldpmp_lattice *L, const double *u) {

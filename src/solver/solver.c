@@ -411,7 +411,6 @@ void ldpmp_solver_options_defaults(ldpmp_solver_options *o) {
   o->newton = LDPMP_NEWTON_FULL;
   o->rtol_force = 1e-6;
   o->atol_force = 0.0;
-  o->rtol_disp = 1e-6;
   o->max_iterations = 30;
   o->max_cuts = 8;
   o->line_search = 1;
@@ -868,9 +867,24 @@ static int factorize(ldpmp_solver *s) {
 }
 
 /* Newton on the interval (t0, t1) from the committed state. */
+static int solve_interval_(ldpmp_solver *s, double t0, double t1,
+                           int *iterations, int *factorizations,
+                           double *res_out, ldpmp_lattice_stats *acc);
+
 static int solve_interval(ldpmp_solver *s, double t0, double t1,
                           int *iterations, int *factorizations,
                           double *res_out, ldpmp_lattice_stats *acc) {
+  int numerical = ldpmp_lattice_set_numerical_tangent(s->lat, 1);
+  ldpmp_lattice_set_numerical_tangent(s->lat, numerical);
+  int rc = solve_interval_(s, t0, t1, iterations, factorizations, res_out,
+                           acc);
+  ldpmp_lattice_set_numerical_tangent(s->lat, numerical);
+  return rc;
+}
+
+static int solve_interval_(ldpmp_solver *s, double t0, double t1,
+                           int *iterations, int *factorizations,
+                           double *res_out, ldpmp_lattice_stats *acc) {
   double dt = t1 - t0;
   memcpy(s->v_trial, s->v, s->next * sizeof(double));
   set_prescribed(s, t1, s->v_trial, NULL);
@@ -883,21 +897,33 @@ static int solve_interval(ldpmp_solver *s, double t0, double t1,
     return rc;
   }
   double prev_rn = rn;
+  double energy = INFINITY, energy0 = 0.0;
+  int numerical = ldpmp_lattice_set_numerical_tangent(s->lat, 1);
+  ldpmp_lattice_set_numerical_tangent(s->lat, numerical);
   for (int it = 0; it < s->opt.max_iterations; it++) {
+    if (numerical && it == s->opt.max_iterations / 2) {
+      /* the consistent (differenced) tangent stalls at kinks of the facet
+         law (onset, unloading): finish with the secant tangent */
+      ldpmp_lattice_set_numerical_tangent(s->lat, 0);
+      need_k = 1;
+      rc = eval_residual(s, t1, dt, 1, &rn, &fs, acc);
+      if (rc) {
+        ldpmp_lattice_set_numerical_tangent(s->lat, numerical);
+        return rc;
+      }
+      ldpmp_log_debug("t = %g s: switching to the secant tangent after %d "
+                      "iterations", t1, it);
+    }
     double tol = s->opt.rtol_force * fs + s->force_floor;
     if (it > 0 && rn <= tol) {
-      /* increment criterion */
-      double dn = 0.0, vn = 0.0;
-      for (size_t r = 0; r < s->nred; r++) {
-        dn += s->du[r] * s->du[r];
-        double x = s->v_trial[s->red_ext[r]];
-        vn += x * x;
-      }
-      if (sqrt(dn) <= s->opt.rtol_disp * sqrt(vn) + 1e-300 || rn <= 1e-3 * tol) {
-        *res_out = rn;
-        *iterations += it;
-        return LDPMP_SUCCESS;
-      }
+      /* residual criterion only: an increment norm is useless once
+         fragments are loose (their increments are arbitrary and carry no
+         force); the energy norm |du . R| is logged for diagnosis */
+      ldpmp_log_debug("t = %g s: converged in %d iterations, |R| = %.3e N, "
+                      "|du.R| = %.3e of %.3e", t1, it, rn, energy, energy0);
+      *res_out = rn;
+      *iterations += it;
+      return LDPMP_SUCCESS;
     }
     if (it == 0 && rn <= 1e-3 * (s->opt.rtol_force * fs + s->force_floor)) {
       *res_out = rn;
@@ -918,6 +944,14 @@ static int solve_interval(ldpmp_solver *s, double t0, double t1,
     rc = ldpmp_linsolve_solve(s->ls, s->R, s->du);
     if (rc) {
       return rc;
+    }
+    energy = 0.0;
+    for (size_t r = 0; r < s->nred; r++) {
+      energy += s->du[r] * s->R[r];
+    }
+    energy = fabs(energy);
+    if (it == 0 || energy0 == 0.0) {
+      energy0 = energy;
     }
     /* line search on |R| */
     memcpy(s->v_best, s->v_trial, s->next * sizeof(double));
