@@ -180,6 +180,23 @@ static void test_api(void) {
     ldpmp_facet_integrator_destroy(&w);
     tap_ok(w == NULL, "destroy sets the handle to NULL");
   }
+  /* a CVODE failure (too much work) is an error with context, old intact */
+  {
+    ldpmp_integrator_options o;
+    double e2[4] = {0, 0, 5e-2, 0};
+    int rc;
+    ldpmp_integrator_options_defaults(&o);
+    o.max_steps = 3;
+    o.rtol = 1e-10;
+    ldpmp_facet_integrator_create(&m, LDPMP_INTEGRATOR_CVODE, &o, &w);
+    ldpmp_facet_state_init(&m, &s0);
+    keep = s0;
+    rc = ldpmp_facet_advance(w, 1e-4, e0, e2, 100.0, &s0, &s1, sig, tan, NULL);
+    tap_ok(rc == LDPMP_ENUMERIC && strstr(ldpmp_error_message(), "CV_TOO_MUCH_WORK") &&
+               memcmp(&keep, &s0, sizeof(keep)) == 0,
+           "cvode failure reported with context: %s", ldpmp_error_message());
+    ldpmp_facet_integrator_destroy(&w);
+  }
   /* shift factor overflow is a recoverable error with context, not a crash */
   ldpmp_facet_integrator_create(&m, LDPMP_INTEGRATOR_EXPLICIT, NULL, &w);
   ldpmp_facet_state_init(&m, &s0);
@@ -365,7 +382,7 @@ static void test_tangent(void) {
 }
 
 int main(void) {
-  tap_plan(2 + 4 + 4 + 7 + 3 + 3 + 2);
+  tap_plan(2 + 4 + 4 + 8 + 3 + 3 + 2);
   test_jacobian();
   test_agreement(0);
   test_agreement(1);
