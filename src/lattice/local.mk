@@ -12,3 +12,5 @@ check_PROGRAMS += tests/test_lattice
 tests_test_lattice_SOURCES = tests/test_lattice.c
 tests_test_lattice_LDADD = libldpmp.la $(LDPMP_DEPS_LIBS)
 TESTS += tests/test_lattice
+TESTS += tests/test_run.sh
+EXTRA_DIST += tests/test_run.sh
