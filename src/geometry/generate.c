@@ -78,6 +78,11 @@ int ldpmp_geometry_generate(const ldpmp_specimen *spec,
   centres = NULL;
   free(surf);
   surf = NULL;
+  if (nn >= 20000) {
+    ldpmp_log_info("geometry: %zu particles + %zu surface nodes placed; "
+                   "Delaunay (Qhull) of %zu nodes ...",
+                   np, ns, nn);
+  }
   rc = ldpmp_geometry_delaunay(x, nn, &tets, &nt, &flat);
   if (rc != LDPMP_SUCCESS) {
     goto fail;

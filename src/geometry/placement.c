@@ -163,8 +163,16 @@ int ldpmp_geometry_place(const ldpmp_specimen *spec,
   double vol = 0.0;
   long attempts = 0;
   size_t n = 0;
-  int failed = 0;
+  ldpmp_progress *prog = NULL;
+  if (count >= 20000 &&
+      ldpmp_progress_create("particle placement", (double)count, &prog) !=
+          LDPMP_SUCCESS) {
+    prog = NULL; /* progress is optional */
+  }
   for (size_t p = 0; p < count; p++) {
+    if (prog && (p & 1023) == 0) {
+      ldpmp_progress_update(prog, (double)p, NULL);
+    }
     double r = 0.5 * diameters[p];
     double m = r + clear; /* centre must be this far from the surface */
     double x[3];
@@ -184,7 +192,7 @@ int ldpmp_geometry_place(const ldpmp_specimen *spec,
       }
     }
     if (!ok) {
-      failed = 1;
+      ldpmp_progress_destroy(&prog);
       double achieved = vol / Vspec;
       if (!opt->allow_shortfall) {
         free(centres);
@@ -218,6 +226,7 @@ int ldpmp_geometry_place(const ldpmp_specimen *spec,
     radii[n] = r;
     rc = grid_insert(&g, x, r + 0.5 * gap, (uint32_t)n);
     if (rc != LDPMP_SUCCESS) {
+      ldpmp_progress_destroy(&prog);
       free(centres);
       free(radii);
       grid_free(&g);
@@ -226,7 +235,10 @@ int ldpmp_geometry_place(const ldpmp_specimen *spec,
     vol += LDPMP_GEOM_PI / 6.0 * diameters[p] * diameters[p] * diameters[p];
     n++;
   }
-  (void)failed;
+  if (prog) {
+    ldpmp_progress_update(prog, (double)count, NULL);
+    ldpmp_progress_destroy(&prog);
+  }
   grid_free(&g);
   free(radii);
   if (stats) {

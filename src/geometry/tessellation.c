@@ -104,11 +104,21 @@ int ldpmp_geometry_tessellate(ldpmp_mesh *m) {
   orient_init(orient_table); /* a few dozen flops; keeps this reentrant */
   memset(m->cell_volume, 0, m->node_count * sizeof *m->cell_volume);
   double total = 0.0;
+  ldpmp_progress *prog = NULL;
+  if (m->tet_count >= 200000 &&
+      ldpmp_progress_create("tessellation", (double)m->tet_count, &prog) !=
+          LDPMP_SUCCESS) {
+    prog = NULL; /* progress is optional */
+  }
   for (size_t e = 0; e < m->tet_count; e++) {
+    if (prog && (e & 65535) == 0) {
+      ldpmp_progress_update(prog, (double)e, NULL);
+    }
     const size_t *v = m->tet_nodes + 4 * e;
     double x[4][3], r[4];
     for (int a = 0; a < 4; a++) {
       if (v[a] >= m->node_count) {
+        ldpmp_progress_destroy(&prog);
         return LDPMP_ERROR(LDPMP_EINVAL,
                            "tessellate: tet %zu refers to node %zu of %zu", e,
                            v[a], m->node_count);
@@ -123,6 +133,7 @@ int ldpmp_geometry_tessellate(ldpmp_mesh *m) {
     ldpmp_vec3_cross(w, z, c);
     double vol = ldpmp_vec3_dot(u, c) / 6.0;
     if (!(vol > 0) || !isfinite(vol)) {
+      ldpmp_progress_destroy(&prog);
       return LDPMP_ERROR(LDPMP_ENUMERIC,
                          "tessellate: tet %zu (nodes %zu %zu %zu %zu) has "
                          "non-positive volume %g m^3",
@@ -178,6 +189,10 @@ int ldpmp_geometry_tessellate(ldpmp_mesh *m) {
         m->cell_volume[v[ib]] += ldpmp_vec3_dot(dj, av) / 3.0;
       }
     }
+  }
+  if (prog) {
+    ldpmp_progress_update(prog, (double)m->tet_count, NULL);
+    ldpmp_progress_destroy(&prog);
   }
   m->volume = total;
   return LDPMP_SUCCESS;
