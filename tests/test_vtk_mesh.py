@@ -105,7 +105,7 @@ def main():
     if not ldpmp or not os.path.exists(ldpmp):
         print("1..0 # SKIP $LDPMP not set")
         return 0
-    print("1..%d" % (13 + 2 * len(BAD) + 6))
+    print("1..%d" % (13 + 2 * len(BAD) + 6 + 1))
     tmp = tempfile.mkdtemp(prefix="ldpmp-vtk-")
     cfg = os.path.join(tmp, "beam.cfg")
     with open(cfg, "w") as f:
@@ -180,6 +180,15 @@ def main():
     exact = 0.045 * 0.018 * 0.012 - 0.002 * 0.006 * 0.012
     ok(abs(vol.sum() - exact) <= 1e-3 * exact,
        "tets.vtu: volumes sum to %.6e m^3 (beam minus notch %.6e)" % (vol.sum(), exact))
+
+    # same input, same bits; --seed changes the mesh
+    def run(name, extra):
+        subprocess.run([ldpmp, "mesh", "-q", "--no-plot", "-o", out, "-n", name] + extra + [cfg],
+                       check=True, capture_output=True)
+        return open(os.path.join(out, name, "facets.vtu"), "rb").read()
+    a, b, c = run("again", []), run("again2", []), run("seed5", ["--seed", "5"])
+    ok(a == open(os.path.join(d, "facets.vtu"), "rb").read() and a == b and a != c,
+       "same input gives byte-identical facets.vtu; --seed 5 gives a different one")
 
     for label, text, key in BAD:
         bcfg = os.path.join(tmp, "bad.cfg")
