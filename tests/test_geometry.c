@@ -248,7 +248,7 @@ static int cmp_d(const void *x, const void *y) {
 }
 
 int main(void) {
-  tap_plan(9 * 3 + 18);
+  tap_plan(9 * 3 + 18 + 5);
   ldpmp_log_set_level(LDPMP_LOG_QUIET);
   ldpmp_particles_options o;
   ldpmp_particles_options_defaults(&o);
@@ -437,6 +437,101 @@ int main(void) {
            "notched: no tet centroid inside the notch (%zu)", inside);
   }
   ldpmp_mesh_destroy(&m);
+
+  /* ---- Delaunay adapter on random points: empty circumspheres */
+  {
+    enum { NP = 300 };
+    double *x = malloc(3 * NP * sizeof *x);
+    ldpmp_rng *rng = NULL;
+    ldpmp_rng_create(99, &rng);
+    for (int i = 0; i < 3 * NP; i++) {
+      x[i] = ldpmp_rng_uniform(rng);
+    }
+    ldpmp_rng_destroy(&rng);
+    size_t *t = NULL, nt = 0, flat = 0;
+    rc = ldpmp_geometry_delaunay(x, NP, &t, &nt, &flat);
+    double worst = 0, vsum = 0, vmin = INFINITY;
+    for (size_t e = 0; rc == 0 && e < nt; e++) {
+      /* circumcentre c solves 2 (x_a - x_0) . c = |x_a|^2 - |x_0|^2 */
+      const double *p0 = x + 3 * t[4 * e];
+      double A[9], b[3];
+      for (int a = 0; a < 3; a++) {
+        const double *pa = x + 3 * t[4 * e + 1 + a];
+        for (int q = 0; q < 3; q++) {
+          A[3 * a + q] = 2 * (pa[q] - p0[q]);
+        }
+        b[a] = (pa[0] * pa[0] + pa[1] * pa[1] + pa[2] * pa[2]) -
+               (p0[0] * p0[0] + p0[1] * p0[1] + p0[2] * p0[2]);
+      }
+      double det = ldpmp_mat3_det(A);
+      vsum += det / 48.0; /* det = 8 * 6 V */
+      vmin = fmin(vmin, det / 48.0);
+      double c[3];
+      for (int q = 0; q < 3; q++) {
+        double Aq[9];
+        memcpy(Aq, A, sizeof Aq);
+        for (int a = 0; a < 3; a++) {
+          Aq[3 * a + q] = b[a];
+        }
+        c[q] = ldpmp_mat3_det(Aq) / det;
+      }
+      double R = dist(c, p0);
+      for (int i = 0; i < NP; i++) {
+        double di = dist(c, x + 3 * i);
+        if (di < R) {
+          worst = fmax(worst, (R - di) / R);
+        }
+      }
+    }
+    tap_ok(rc == 0 && worst < 1e-9 && flat == 0 && vmin > 0,
+           "delaunay: %zu tets of 300 random points, all positively oriented "
+           "(total %.4f of the unit cube), no point inside a circumsphere "
+           "(worst rel. intrusion %.1e, tol 1e-9; joggle only)",
+           nt, vsum, worst);
+    free(t);
+    /* error paths: too few points; all points coplanar */
+    rc = ldpmp_geometry_delaunay(x, 3, &t, &nt, NULL);
+    tap_ok(rc == LDPMP_EINVAL && t == NULL, "delaunay: 3 points rejected "
+                                            "(EINVAL)");
+    for (int i = 0; i < NP; i++) {
+      x[3 * i + 2] = 0.25;
+    }
+    rc = ldpmp_geometry_delaunay(x, NP, &t, &nt, &flat);
+    tap_ok((rc == LDPMP_ENUMERIC && t == NULL) ||
+               (rc == LDPMP_SUCCESS && nt == 0),
+           "delaunay: coplanar points give no tetrahedra, without a crash "
+           "(rc %d: %.80s)",
+           rc, rc ? ldpmp_error_message() : "no tets");
+    free(t);
+    free(x);
+  }
+  /* ---- tessellate rejects an inverted tet, naming it */
+  {
+    ldpmp_mesh *bad = NULL;
+    rc = ldpmp_mesh_alloc(4, 1, &bad);
+    const double p[12] = {0, 0, 0, 0, 1, 0, 1, 0, 0, 0, 0, 1}; /* negative */
+    if (rc == 0) {
+      memcpy(bad->node_x, p, sizeof p);
+      for (size_t k = 0; k < 4; k++) {
+        bad->tet_nodes[k] = k;
+      }
+      rc = ldpmp_geometry_tessellate(bad);
+    }
+    tap_ok(rc == LDPMP_ENUMERIC && strstr(ldpmp_error_message(), "tet 0"),
+           "tessellate: inverted tet -> ENUMERIC: %s", ldpmp_error_message());
+    /* and the reference tet gives the barycentric facets: Gamma l sums */
+    const double q[12] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1};
+    memcpy(bad->node_x, q, sizeof q);
+    rc = ldpmp_geometry_tessellate(bad);
+    double sgl = 0;
+    for (int k = 0; k < 12; k++) {
+      sgl += bad->facet_proj_area[k] * bad->facet_length[k];
+    }
+    tap_close(sgl, 3.0 / 6.0, 1e-14, 0,
+              "tessellate: unit reference tet, sum Gamma l = 3 * 1/6 (zero "
+              "radii: edge midpoints, face and tet centroids)");
+    ldpmp_mesh_destroy(&bad);
+  }
 
   /* ---- bad input, reported with the key */
   {

@@ -100,6 +100,13 @@ int ldpmp_geometry_generate(const ldpmp_specimen *spec,
     kept++;
   }
   nt = kept;
+  if (nt == 0) {
+    rc = LDPMP_ERROR(LDPMP_ENUMERIC,
+                     "geometry: the Delaunay tetrahedralisation of %zu nodes "
+                     "has no tetrahedron (all flat)",
+                     nn);
+    goto fail;
+  }
   /* nodes referenced by no tet (duplicates Qhull merged, nodes left in the
    * notch) are dropped and the rest renumbered, keeping the order */
   used = calloc(nn, sizeof *used);
