@@ -1,0 +1,278 @@
+/* Elastic homogeneity (the paper's key claim): random prisms under uniaxial
+ * stress (frictionless platens) give a measured E and nu that track the
+ * input, per volumetric-strain option; with the classical split nu follows
+ * (1 - alpha)/(4 + alpha) <= 0.25.
+ *
+ * Measured: E = F / (Lx Ly) / (delta / Lz); nu = -eps_lat / eps_axial with
+ * eps_lat the mean relative displacement of the x and y faces. Random
+ * lattices relax non-affinely, so E comes out a few percent below the input
+ * and nu slightly off, more so in small specimens (boundary layer of the
+ * surface nodes, Elias 2017): tolerances |nu - nu_in| <= 0.06 and
+ * |E/E_in - 1| <= 0.15 for the 10 mm cube (3-5 particle diameters),
+ * 0.04 and 0.10 for the 14 mm cube (measured values in the table). The per-tet volumetric strain (Eq. 4) is one constraint per
+ * tetrahedron and locks as nu -> 0.5: at nu = 0.45 it is stiffer than the
+ * volume-change and per-cell options; that is asserted and reported, not
+ * hidden. The table goes to stdout as TAP comments (and to the file named
+ * by $LDPMP_ELASTIC_TABLE if set). */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "ldpmp/geometry.h"
+#include "ldpmp/lattice.h"
+#include "ldpmp/solver.h"
+#include "tap.h"
+
+static ldpmp_mesh *make_mesh(double size, unsigned seed) {
+  ldpmp_specimen sp;
+  memset(&sp, 0, sizeof sp);
+  sp.shape = LDPMP_SPECIMEN_BOX;
+  sp.size[0] = sp.size[1] = sp.size[2] = size;
+  ldpmp_particles_options po;
+  ldpmp_particles_options_defaults(&po);
+  po.d_min = 2.0e-3;
+  po.d_max = 3.5e-3;
+  po.volume_fraction = 0.25;
+  po.allow_shortfall = 1;
+  po.seed = seed;
+  ldpmp_mesh *m = NULL;
+  if (ldpmp_geometry_generate(&sp, &po, &m, NULL)) {
+    printf("# geometry: %s\n", ldpmp_error_message());
+  }
+  return m;
+}
+
+/* uniaxial stress test; returns 0 and E, nu */
+static int measure(const ldpmp_mesh *M, const ldpmp_material *mat,
+                   ldpmp_volstrain_kind vs, double *E, double *nu,
+                   size_t *nnz) {
+  double L[3] = {M->specimen.size[0], M->specimen.size[1],
+                 M->specimen.size[2]};
+  ldpmp_lattice_options lo;
+  ldpmp_lattice_options_defaults(&lo);
+  lo.volstrain = vs;
+  ldpmp_lattice *lat = NULL;
+  ldpmp_bc *bc = NULL;
+  ldpmp_solver *S = NULL;
+  int rc = ldpmp_lattice_create(M, mat, &lo, &lat);
+  size_t *bot = malloc(M->node_count * sizeof(size_t));
+  size_t *top = malloc(M->node_count * sizeof(size_t));
+  size_t nb = 0, nt = 0;
+  double tol = 1e-9;
+  for (size_t a = 0; a < M->node_count; a++) {
+    double z = M->node_x[3 * a + 2];
+    if (z < tol) {
+      bot[nb++] = a;
+    }
+    if (z > L[2] - tol) {
+      top[nt++] = a;
+    }
+  }
+  int pb = -1, pt = -1;
+  if (!rc) {
+    rc = ldpmp_bc_create(M, &bc);
+  }
+  if (!rc) {
+    rc = ldpmp_bc_add_platen(bc, bot, nb, LDPMP_CONTACT_FRICTIONLESS, 2, &pb);
+  }
+  if (!rc) {
+    rc = ldpmp_bc_add_platen(bc, top, nt, LDPMP_CONTACT_FRICTIONLESS, 2, &pt);
+  }
+  /* in-plane rigid modes: the bottom node nearest the centre (ux, uy) and
+     the one nearest (Lx/2, Ly) (ux) */
+  size_t c0 = bot[0], c1 = bot[0];
+  double d0 = INFINITY, d1 = INFINITY;
+  for (size_t q = 0; q < nb; q++) {
+    const double *x = M->node_x + 3 * bot[q];
+    double a0 = hypot(x[0] - 0.5 * L[0], x[1] - 0.5 * L[1]);
+    double a1 = hypot(x[0] - 0.5 * L[0], x[1] - L[1]);
+    if (a0 < d0) {
+      d0 = a0;
+      c0 = bot[q];
+    }
+    if (a1 < d1) {
+      d1 = a1;
+      c1 = bot[q];
+    }
+  }
+  if (!rc) {
+    rc = ldpmp_bc_fix(bc, &c0, 1, 3u);
+  }
+  if (!rc) {
+    rc = ldpmp_bc_fix(bc, &c1, 1, 1u);
+  }
+  ldpmp_loading ld;
+  memset(&ld, 0, sizeof ld);
+  ld.segment_count = 1;
+  ld.segment[0].duration = 1.0;
+  ld.segment[0].steps = 1;
+  ld.segment[0].growth = 1.0;
+  ld.channel_count = 1;
+  double delta = -1e-5 * L[2]; /* 1e-5 compression */
+  ld.channel_value[0][0] = delta;
+  if (!rc) {
+    rc = ldpmp_bc_set(bc, ldpmp_bc_platen_dof(bc, pt, 2),
+                      LDPMP_DOF_PRESCRIBED, 0, 1.0);
+  }
+  ldpmp_solver_options so;
+  ldpmp_solver_options_defaults(&so);
+  so.rtol_force = 1e-10;
+  if (!rc) {
+    rc = ldpmp_solver_create(lat, bc, &ld, &so, &S);
+  }
+  ldpmp_step_info info;
+  if (!rc) {
+    rc = ldpmp_solver_step(S, &info);
+  }
+  if (rc) {
+    printf("# %s\n", ldpmp_error_message());
+  } else {
+    const double *g = ldpmp_solver_ext_forces(S);
+    const double *u = ldpmp_solver_displacement(S);
+    double F = g[ldpmp_bc_platen_dof(bc, pt, 2)];
+    double lat_strain[2];
+    for (int ax = 0; ax < 2; ax++) {
+      double s0 = 0, s1 = 0;
+      int n0 = 0, n1 = 0;
+      for (size_t a = 0; a < M->node_count; a++) {
+        double x = M->node_x[3 * a + ax];
+        if (x < tol) {
+          s0 += u[6 * a + ax];
+          n0++;
+        } else if (x > L[ax] - tol) {
+          s1 += u[6 * a + ax];
+          n1++;
+        }
+      }
+      lat_strain[ax] = (s1 / n1 - s0 / n0) / L[ax];
+    }
+    double ea = delta / L[2];
+    *E = F / (L[0] * L[1]) / ea;
+    *nu = -0.5 * (lat_strain[0] + lat_strain[1]) / ea;
+    ldpmp_solver_reduced_size(S, NULL, nnz);
+  }
+  ldpmp_solver_destroy(&S);
+  ldpmp_bc_destroy(&bc);
+  ldpmp_lattice_destroy(&lat);
+  free(bot);
+  free(top);
+  return rc;
+}
+
+int main(void) {
+  const double nus[5] = {0.0, 0.2, 0.3, 0.4, 0.45};
+  const char *vname[3] = {"tet", "volume", "cell"};
+  const double sizes[2] = {0.010, 0.014};
+  const unsigned seeds[2] = {11, 12};
+  tap_plan(2 * 2 * 5 * 3 - 5 + 2 + 4);
+  FILE *table = NULL;
+  const char *tp = getenv("LDPMP_ELASTIC_TABLE");
+  if (tp) {
+    table = fopen(tp, "w");
+    if (table) {
+      fprintf(table, "option,size_m,seed,nodes,nu_in,E_ratio,nu,nnz\n");
+    }
+  }
+  double E_in = 3.0e9;
+  double e45[3] = {0, 0, 0};
+  int n45[3] = {0, 0, 0};
+  printf("# option  size  seed  nu_in  E/E_in  nu_meas  nnz(reduced)\n");
+  for (int si = 0; si < 2; si++) {
+    for (int se = 0; se < 2; se++) {
+      ldpmp_mesh *M = make_mesh(sizes[si], seeds[se]);
+      if (!M) {
+        for (int q = 0; q < 15; q++) {
+          tap_ok(0, "mesh");
+        }
+        continue;
+      }
+      for (int vs = 0; vs < 3; vs++) {
+        if (vs == 2 && si == 1 && se == 1) {
+          continue; /* per-cell at 14 mm: one seed (10x the nonzeros) */
+        }
+        for (int k = 0; k < 5; k++) {
+          ldpmp_material mat;
+          ldpmp_material_defaults(&mat);
+          mat.E = E_in;
+          mat.nu = nus[k];
+          const char *bad;
+          ldpmp_material_finalize(&mat, &bad);
+          double E = NAN, nu = NAN;
+          size_t nnz = 0;
+          measure(M, &mat, (ldpmp_volstrain_kind)vs, &E, &nu, &nnz);
+          printf("# %-6s %.3f %4u  %.2f   %.4f  %.4f  %zu\n", vname[vs],
+                 sizes[si], seeds[se], nus[k], E / E_in, nu, nnz);
+          if (table) {
+            fprintf(table, "%s,%g,%u,%zu,%g,%.6f,%.6f,%zu\n", vname[vs],
+                    sizes[si], seeds[se], M->node_count, nus[k], E / E_in, nu,
+                    nnz);
+          }
+          if (k == 4) {
+            e45[vs] += E / E_in;
+            n45[vs]++;
+          }
+          int locking = (vs == 0 && k == 4);
+          /* boundary layer: the 10 mm cube is 3-5 particle diameters */
+          double tol_nu = si == 0 ? 0.06 : 0.04;
+          double tol_E = si == 0 ? 0.15 : 0.10;
+          int ok = fabs(nu - nus[k]) <= tol_nu &&
+                   (locking || fabs(E / E_in - 1.0) <= tol_E);
+          tap_ok(ok,
+                 "%s, %.0f mm, seed %u, nu_in %.2f: E/E_in = %.4f%s, nu = "
+                 "%.4f (|dnu| <= %.2f)",
+                 vname[vs], 1e3 * sizes[si], seeds[se], nus[k], E / E_in,
+                 locking ? " (locking, not bounded)"
+                         : (si == 0 ? " (within 15%)" : " (within 10%)"),
+                 nu, tol_nu);
+        }
+      }
+      ldpmp_mesh_destroy(&M);
+    }
+  }
+  for (int vs = 0; vs < 3; vs++) {
+    e45[vs] /= n45[vs] ? n45[vs] : 1;
+  }
+  tap_ok(e45[0] > e45[1] + 0.05 && e45[0] > e45[2] + 0.05,
+         "nu = 0.45: per-tet eps_V locks (mean E/E_in %.3f) against volume "
+         "%.3f and cell %.3f",
+         e45[0], e45[1], e45[2]);
+  tap_ok(e45[1] < 1.10 && e45[2] < 1.10,
+         "nu = 0.45: volume and cell options stay within 10%% (%.3f, %.3f)",
+         e45[1], e45[2]);
+  /* classical split: nu = (1 - alpha)/(4 + alpha), never above 0.25 */
+  ldpmp_mesh *M = make_mesh(0.012, 21);
+  const double alphas[3] = {0.25, 0.5, 1.0};
+  double numax = -1.0;
+  for (int q = 0; q < 3 && M; q++) {
+    ldpmp_material mat;
+    ldpmp_material_defaults(&mat);
+    mat.split = LDPMP_SPLIT_CLASSICAL;
+    mat.E = E_in;
+    mat.alpha_classical = alphas[q];
+    const char *bad;
+    ldpmp_material_finalize(&mat, &bad);
+    double E = NAN, nu = NAN;
+    size_t nnz;
+    measure(M, &mat, LDPMP_VOLSTRAIN_TET, &E, &nu, &nnz);
+    double a = alphas[q];
+    double nu_aff = (1 - a) / (4 + a), E_aff = E_in * (2 + 3 * a) / (4 + a);
+    printf("# classical alpha %.2f: E/E_aff %.4f nu %.4f (affine %.4f)\n", a,
+           E / E_aff, nu, nu_aff);
+    if (table) {
+      fprintf(table, "classical_alpha_%g,0.012,21,%zu,%g,%.6f,%.6f,%zu\n", a,
+              M->node_count, nu_aff, E / E_aff, nu, nnz);
+    }
+    numax = fmax(numax, nu);
+    tap_ok(fabs(nu - nu_aff) <= 0.03 && fabs(E / E_aff - 1) <= 0.10,
+           "classical split, alpha %.2f: nu %.4f vs (1-a)/(4+a) = %.4f, E/E_aff "
+           "%.4f",
+           a, nu, nu_aff, E / E_aff);
+  }
+  tap_ok(numax <= 0.25 + 0.01, "classical split never exceeds nu = 0.25 "
+                               "(max %.4f)", numax);
+  ldpmp_mesh_destroy(&M);
+  if (table) {
+    fclose(table);
+  }
+  return tap_done();
+}
