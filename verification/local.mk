@@ -62,7 +62,10 @@ EXTRA_DIST += tests/test_verify_cli.sh verification/run.sh \
 	verification/05-strength-envelope/README.md \
 	verification/05-strength-envelope/plot.py \
 	verification/07-compaction/meta verification/07-compaction/README.md \
-	verification/07-compaction/plot.py
+	verification/07-compaction/plot.py \
+	verification/04-poisson-ratio/meta verification/04-poisson-ratio/README.md \
+	verification/04-poisson-ratio/study.sh verification/04-poisson-ratio/analyse.py \
+	verification/04-poisson-ratio/specimen.cfg.in
 
 clean-local: clean-verify
 clean-verify:
