@@ -52,8 +52,13 @@ static void strain_at(int cracking, long k, long n, double e[4]) {
   e[3] = 0.004 * f;
 }
 
+/* One timed pass of n explicit (or CVODE) updates along the history of
+ * strain_at. If g_record != NULL (untimed recording pass), g_record[k-1]
+ * receives the inverse shift factor 1/a_sigma(t_n) of update k, computed
+ * here from the public state by Eq. 12 (not by the library). */
 static double updates_per_second(const ldpmp_material *m, ldpmp_integrator_kind kind,
-                                 int cracking, long n, ldpmp_facet_stats *st) {
+                                 int cracking, long n, ldpmp_facet_stats *st,
+                                 double *g_record) {
   ldpmp_facet_integrator *w = NULL;
   ldpmp_integrator_options o;
   ldpmp_facet_state s[2];
@@ -67,6 +72,11 @@ static double updates_per_second(const ldpmp_material *m, ldpmp_integrator_kind 
   t0 = cpu_now();
   for (k = 1; k <= n; k++) {
     strain_at(cracking, k, n, e_new);
+    if (g_record != NULL) {
+      const double *sd = s[(k - 1) & 1].sig_D_eff;
+      const double x = sqrt(sd[0] * sd[0] + sd[1] * sd[1] + sd[2] * sd[2]) / m->sigma_D0;
+      g_record[k - 1] = (x > 0.0) ? sinh(x) / x : 1.0;
+    }
     if (ldpmp_facet_advance(w, 1e-4, e_old, e_new, 0.01, &s[(k - 1) & 1], &s[k & 1],
                             sig, NULL, st) != LDPMP_SUCCESS) {
       fprintf(stderr, "bench_facet: advance failed: %s\n", ldpmp_error_message());
@@ -79,17 +89,27 @@ static double updates_per_second(const ldpmp_material *m, ldpmp_integrator_kind 
   return (double)n / (t1 - t0);
 }
 
-/* the M exponentials alone, with the same argument pattern */
+/* The baseline: the M exponentials of each update alone, on the arguments
+ * the update needs, x_mu = dt / (theta_mu a_sigma(t_n)) with a_sigma(t_n)
+ * recorded along the same history, through the same function the
+ * integrator uses (expm1, one per unit). The calls are independent of each
+ * other (the cheapest way to evaluate them: no dependency chain, as in the
+ * update, where the next step's shift factor waits on this step's units);
+ * every result is consumed (summed into a volatile). Seconds per update. */
 static volatile double sink;
-static double exps_per_update_time(const ldpmp_material *m, long n) {
-  double t0, t1, acc = 0.0;
+static double exps_per_update_time(const ldpmp_material *m, const double *g, long n,
+                                   double dt) {
+  double t0, t1, acc = 0.0, inv_theta[LDPMP_CHAIN_MAX];
   long k;
   size_t i;
+  for (i = 0; i < m->chain_count; i++) {
+    inv_theta[i] = 1.0 / m->chain[i].theta_mu;
+  }
   t0 = cpu_now();
-  for (k = 1; k <= n; k++) {
-    double a = 1.0 + 1e-9 * (double)k; /* varying, as the shift factor */
+  for (k = 0; k < n; k++) {
+    const double dtg = dt * g[k];
     for (i = 0; i < m->chain_count; i++) {
-      acc += expm1(-0.01 / (m->chain[i].theta_mu * a));
+      acc += expm1(-(dtg * inv_theta[i]));
     }
   }
   t1 = cpu_now();
@@ -157,35 +177,46 @@ int main(void) {
   int u, cr;
   printf("# bench_facet: facet updates per second per core (CPU time, one thread)\n");
   printf("# (16 units = the PEEK chain size; the issue asks for 1, 4 and 8)\n");
-  printf("%-8s %-6s %-10s %14s %12s %14s %18s\n", "regime", "units", "integrator",
-         "updates/s", "ns/update", "cvode st/upd", "explicit/exps");
+  printf("%-8s %-6s %-10s %14s %12s %12s %14s %14s\n", "regime", "units", "integrator",
+         "updates/s", "ns/update", "ns M exps", "cvode st/upd", "explicit/exps");
   double t_upd[2][4], t_exp[2][4];
+  static double g_rec[400000];
   for (cr = 0; cr < 2; cr++) {
     for (u = 0; u < 4; u++) {
-      double ex, cv, texp;
-      long n_ex = 400000, n_cv = 20000;
+      double cv, tu = INFINITY, te = INFINITY;
+      const long n_ex = 400000, n_cv = 20000;
+      int rep;
       make_material(&m, units[u], cr);
-      texp = exps_per_update_time(&m, n_ex);
-      ex = updates_per_second(&m, LDPMP_INTEGRATOR_EXPLICIT, cr, n_ex, &st);
-      t_upd[cr][u] = 1.0 / ex;
-      t_exp[cr][u] = texp;
-      printf("%-8s %-6zu %-10s %14.4g %12.1f %14s %18.2f\n",
-             cr ? "cracking" : "visco", units[u], "explicit", ex, 1e9 / ex, "-",
-             (1.0 / ex) / texp);
-      cv = updates_per_second(&m, LDPMP_INTEGRATOR_CVODE, cr, n_cv, &st);
-      printf("%-8s %-6zu %-10s %14.4g %12.1f %14.2f %18s\n",
-             cr ? "cracking" : "visco", units[u], "cvode", cv, 1e9 / cv,
+      /* untimed: record the shift factors (and warm up) */
+      (void)updates_per_second(&m, LDPMP_INTEGRATOR_EXPLICIT, cr, n_ex, &st, g_rec);
+      /* best of 3, interleaved, against the load of a shared machine */
+      for (rep = 0; rep < 3; rep++) {
+        te = fmin(te, exps_per_update_time(&m, g_rec, n_ex, 0.01));
+        tu = fmin(tu, 1.0 / updates_per_second(&m, LDPMP_INTEGRATOR_EXPLICIT, cr,
+                                               n_ex, &st, NULL));
+      }
+      t_upd[cr][u] = tu;
+      t_exp[cr][u] = te;
+      printf("%-8s %-6zu %-10s %14.4g %12.1f %12.1f %14s %14.2f\n",
+             cr ? "cracking" : "visco", units[u], "explicit", 1.0 / tu, 1e9 * tu,
+             1e9 * te, "-", tu / te);
+      cv = updates_per_second(&m, LDPMP_INTEGRATOR_CVODE, cr, n_cv, &st, NULL);
+      printf("%-8s %-6zu %-10s %14.4g %12.1f %12s %14.2f %14s\n",
+             cr ? "cracking" : "visco", units[u], "cvode", cv, 1e9 / cv, "-",
              (double)st.steps / (double)n_cv, "-");
     }
   }
-  printf("# explicit/exps = CPU time of one explicit update / CPU time of its M\n"
-         "#   exponentials alone (expm1, same arguments); target <= 2\n");
+  printf("# ns M exps = CPU time of the M exponentials of one update alone (expm1 on\n"
+         "#   the recorded arguments of the same history, independent calls)\n"
+         "# explicit/exps = ns/update / ns M exps (best of 3 each); target <= 2\n");
   for (cr = 0; cr < 2; cr++) {
+    const double per_unit = (t_upd[cr][3] - t_upd[cr][0]) / 15.0;
     printf("%s: marginal cost of a unit (1 -> 16 units) / cost of one exponential"
-           " = %.2f; fixed cost of an update = %.0f ns\n",
+           " = %.2f; fixed cost of an update (extrapolated to 0 units) = %.0f ns;"
+           " cost at 1 unit beyond its exponential = %.0f ns\n",
            cr ? "cracking" : "visco",
-           ((t_upd[cr][3] - t_upd[cr][0]) / 15.0) / ((t_exp[cr][3] - t_exp[cr][0]) / 15.0),
-           1e9 * (t_upd[cr][0] - t_exp[cr][0]));
+           per_unit / ((t_exp[cr][3] - t_exp[cr][0]) / 15.0),
+           1e9 * (t_upd[cr][0] - per_unit), 1e9 * (t_upd[cr][0] - t_exp[cr][0]));
   }
 
   /* accuracy 1e-6 on the nonlinear ramp-and-hold history, 4 Eyring units */
