@@ -19,3 +19,10 @@ tests_test_lattice_elastic_SOURCES = tests/test_lattice_elastic.c
 tests_test_lattice_elastic_LDADD = libldpmp.la $(LDPMP_DEPS_LIBS)
 TESTS += tests/test_lattice_elastic
 EXTRA_DIST += scripts/plot_elastic_homogeneity.py
+check_PROGRAMS += tests/test_solver
+tests_test_solver_SOURCES = tests/test_solver.c
+tests_test_solver_LDADD = libldpmp.la $(LDPMP_DEPS_LIBS)
+TESTS += tests/test_solver
+EXTRA_DIST += examples/compression/compression.cfg examples/biaxial/biaxial.cfg \
+	examples/bending/bending.cfg examples/creep/creep.cfg \
+	examples/relaxation/relaxation.cfg
