@@ -26,3 +26,7 @@ TESTS += tests/test_solver
 EXTRA_DIST += examples/compression/compression.cfg examples/biaxial/biaxial.cfg \
 	examples/bending/bending.cfg examples/creep/creep.cfg \
 	examples/relaxation/relaxation.cfg
+bench_programs += bench/bench_lattice
+BENCH_PROGRAMS_RUN += bench/bench_lattice
+bench_bench_lattice_SOURCES = bench/bench_lattice.c
+bench_bench_lattice_LDADD = libldpmp.la $(LDPMP_DEPS_LIBS)
