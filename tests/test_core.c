@@ -5,8 +5,8 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "ldpmp/core.h"
-#include "ldpmp/csv.h"
+/* the umbrella header must compile on its own, with every public header */
+#include "ldpmp/ldpmp.h"
 #include "tap.h"
 
 static int raise_then_check(void) {

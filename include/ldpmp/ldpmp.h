@@ -10,20 +10,10 @@
 #include "ldpmp/csv.h"
 #include "ldpmp/input.h"
 #include "ldpmp/mesh.h"
-#if __has_include("ldpmp/material.h")
 #include "ldpmp/material.h"
-#endif
-#if __has_include("ldpmp/geometry.h")
 #include "ldpmp/geometry.h"
-#endif
-#if __has_include("ldpmp/vtk.h")
 #include "ldpmp/vtk.h"
-#endif
-#if __has_include("ldpmp/lattice.h")
 #include "ldpmp/lattice.h"
-#endif
-#if __has_include("ldpmp/solver.h")
 #include "ldpmp/solver.h"
-#endif
 
 #endif /* LDPMP_H */
