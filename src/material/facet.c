@@ -14,6 +14,8 @@
 static inline double dmax(double a, double b) { return a > b ? a : b; }
 static inline double dmin(double a, double b) { return a < b ? a : b; }
 
+#define M_PI_VALUE 3.14159265358979323846
+
 void ldpmp_integrator_options_defaults(ldpmp_integrator_options *o) {
   o->rtol = 1e-6;
   o->atol = 1e-3;
@@ -159,47 +161,136 @@ double ldpmp_facet_instantaneous_modulus(const ldpmp_material *m, double dt,
   return E;
 }
 
+/* 1/a_sigma = sinh(x)/x at x = |sigma_D|/sigma_D0 >= 0 (Eq. 12 inverted),
+ * as ldpmp_facet_inv_shift but inline and with sinh written through one
+ * expm1 (the fdlibm/glibc formula for x < 22, 0.5 exp(x) above): the hot
+ * path pays one exponential for the shift factor, not a libm sinh call with
+ * its error-handling wrapper. NaN beyond x = 700 (overflow). */
+static inline double inv_shift_of_x(double x) {
+  if (x < 1e-3) {
+    const double x2 = x * x;
+    return 1.0 + x2 / 6.0 + x2 * x2 / 120.0;
+  }
+  if (x < 22.0) {
+    /* sinh x = (t + t/(t+1))/2 = (2t - t^2/(t+1))/2 = t (t+2) / (2 (t+1))
+     * with t = expm1(x) > 0: no cancellation, one division */
+    const double t = expm1(x);
+    return 0.5 * t * (t + 2.0) / ((t + 1.0) * x);
+  }
+  if (x > 700.0) {
+    return NAN;
+  }
+  return 0.5 * exp(x) / x;
+}
+
 /* Exponential algorithm, Eqs. 14-16, unit by unit, shift factor frozen at
- * t_n. Returns Ehat (Eq. 15). */
-static int explicit_chain(const ldpmp_facet_integrator *w, const double eD_old[3],
-                          const double eD_new[3], double dt,
-                          const ldpmp_facet_state *old, ldpmp_facet_state *s,
-                          double *Ehat) {
+ * t_n: one expm1 per unit, reused for exp(-x) (Eq. 16) and lambda (Eq. 15).
+ * Writes s->sig_mu[0..M-1], s->sig_D_eff, *Ehat (Eq. 15) and psiD, the
+ * stored deviatoric energy of the new unit stresses and the long-term unit
+ * (accumulated here, in the same order as ldpmp_facet_finish would, so the
+ * units are visited once). */
+static inline int explicit_chain(const ldpmp_facet_integrator *w,
+                                 const double eD_old[3], const double eD_new[3],
+                                 double dt, const ldpmp_facet_state *old,
+                                 ldpmp_facet_state *s, double *Ehat,
+                                 double psiD[3]) {
   const ldpmp_material *m = w->m;
-  double sD[3], g, dE[3], Eh;
+  const size_t M = m->chain_count;
+  const double El = m->E_long_eff;
+  double g = 1.0, dE[3], Eh, dtg;
+  double s0, s1, s2, p0, p1, p2;
+  double em[LDPMP_CHAIN_MAX], x[LDPMP_CHAIN_MAX];
   size_t mu;
-  int i;
-  /* sigma_D(t_n) of the state (kept in the state to avoid a unit loop) */
-  g = ldpmp_facet_inv_shift(norm3(old->sig_D_eff), m->sigma_D0, NULL);
-  if (!isfinite(g)) {
-    return LDPMP_ERROR(LDPMP_ENUMERIC,
-                       "facet: shift factor a_sigma underflows at |sigma_D| = "
-                       "%g Pa (sigma_D0 = %g Pa)",
-                       norm3(old->sig_D_eff), m->sigma_D0);
-  }
-  for (i = 0; i < 3; i++) {
-    dE[i] = eD_new[i] - eD_old[i];
-    sD[i] = m->E_long_eff * eD_new[i];
-  }
-  Eh = m->E_long_eff;
-  for (mu = 0; mu < m->chain_count; mu++) {
-    /* x = dt / (theta_mu a_sigma(t_n)), a = 1/g frozen at t_n */
-    const double x = dt * g * w->inv_theta[mu];
-    /* one transcendental per unit: em = exp(-x) - 1 */
-    const double em = isfinite(x) ? expm1(-x) : -1.0;
-    const double beta = 1.0 + em;
-    const double Elam = (x > 1e-300) ? -em / x * m->chain[mu].E_mu : m->chain[mu].E_mu;
-    for (i = 0; i < 3; i++) {
-      /* sigma_mu(t_i) = exp(-x) sigma_mu(t_i-1) + E_mu lambda_mu deps_D:
-       * Eq. 14 with Eqs. 15-16 unit by unit */
-      s->sig_mu[mu][i] = beta * old->sig_mu[mu][i] + Elam * dE[i];
-      sD[i] += s->sig_mu[mu][i];
+  if (w->eyring) {
+    /* sigma_D(t_n) of the state (kept in the state to avoid a unit loop) */
+    const double *so = old->sig_D_eff;
+    g = inv_shift_of_x(sqrt(so[0] * so[0] + so[1] * so[1] + so[2] * so[2]) *
+                       w->inv_sigma_D0);
+    if (!isfinite(g)) {
+      return LDPMP_ERROR(LDPMP_ENUMERIC,
+                         "facet: shift factor a_sigma underflows at |sigma_D| = "
+                         "%g Pa (sigma_D0 = %g Pa)",
+                         norm3(old->sig_D_eff), m->sigma_D0);
     }
-    Eh += Elam;
   }
-  for (i = 0; i < 3; i++) {
-    s->sig_D_eff[i] = sD[i];
+  /* x_mu = dt / (theta_mu a_sigma(t_n)), a = 1/g frozen at t_n; x is never
+   * NaN (dt, g finite) and expm1(-inf) = -1. The exponentials first, in a
+   * loop of their own: nothing else is live across the calls (every
+   * floating-point register is caller-saved). */
+  dtg = dt * g;
+  for (mu = 0; mu < M; mu++) {
+    x[mu] = dtg * w->inv_theta[mu];
+    em[mu] = expm1(-x[mu]); /* exp(-x) - 1 */
   }
+  /* sums in scalars (registers), not through the output arrays */
+  dE[0] = eD_new[0] - eD_old[0];
+  dE[1] = eD_new[1] - eD_old[1];
+  dE[2] = eD_new[2] - eD_old[2];
+  s0 = El * eD_new[0];
+  s1 = El * eD_new[1];
+  s2 = El * eD_new[2];
+  p0 = 0.5 * El * eD_new[0] * eD_new[0];
+  p1 = 0.5 * El * eD_new[1] * eD_new[1];
+  p2 = 0.5 * El * eD_new[2] * eD_new[2];
+  Eh = El;
+  /* Eq. 14 with Eqs. 15-16 unit by unit: sigma_mu(t_n+1) = exp(-x)
+   * sigma_mu(t_n) + E_mu lambda_mu d eps_D, lambda_mu = -expm1(-x_mu)/x_mu.
+   * Stored energy 0.5 |sigma_mu|^2 / E_mu (0.5/E_mu precomputed: the same
+   * bits as (0.5 s) s / E_mu, scaling by 0.5 is exact). */
+  if (dtg < 1e300 && dtg > 1e-300 && dtg * w->inv_theta_min > 1e-300) {
+    /* every x_mu in (1e-300, inf): 1/x_mu = theta_mu / (dt g), one
+     * division per update instead of one per unit, no branch per unit */
+    const double inv_dtg = 1.0 / dtg;
+    for (mu = 0; mu < M; mu++) {
+      const double E = m->chain[mu].E_mu;
+      const double beta = 1.0 + em[mu];
+      const double Elam = -em[mu] * (m->chain[mu].theta_mu * inv_dtg) * E;
+      const double h = w->half_inv_E[mu];
+      const double *so = old->sig_mu[mu];
+      double *sn = s->sig_mu[mu];
+      const double a0 = beta * so[0] + Elam * dE[0];
+      const double a1 = beta * so[1] + Elam * dE[1];
+      const double a2 = beta * so[2] + Elam * dE[2];
+      sn[0] = a0;
+      sn[1] = a1;
+      sn[2] = a2;
+      s0 += a0;
+      s1 += a1;
+      s2 += a2;
+      p0 += a0 * a0 * h;
+      p1 += a1 * a1 * h;
+      p2 += a2 * a2 * h;
+      Eh += Elam;
+    }
+  } else { /* dt = 0, or extreme relaxation times: lambda per unit */
+    for (mu = 0; mu < M; mu++) {
+      const double E = m->chain[mu].E_mu;
+      const double beta = 1.0 + em[mu];
+      const double Elam = (x[mu] > 1e-300) ? -em[mu] / x[mu] * E : E;
+      const double h = w->half_inv_E[mu];
+      const double *so = old->sig_mu[mu];
+      double *sn = s->sig_mu[mu];
+      const double a0 = beta * so[0] + Elam * dE[0];
+      const double a1 = beta * so[1] + Elam * dE[1];
+      const double a2 = beta * so[2] + Elam * dE[2];
+      sn[0] = a0;
+      sn[1] = a1;
+      sn[2] = a2;
+      s0 += a0;
+      s1 += a1;
+      s2 += a2;
+      p0 += a0 * a0 * h;
+      p1 += a1 * a1 * h;
+      p2 += a2 * a2 * h;
+      Eh += Elam;
+    }
+  }
+  s->sig_D_eff[0] = s0;
+  s->sig_D_eff[1] = s1;
+  s->sig_D_eff[2] = s2;
+  psiD[0] = p0;
+  psiD[1] = p1;
+  psiD[2] = p2;
   *Ehat = Eh;
   return LDPMP_SUCCESS;
 }
@@ -232,16 +323,19 @@ static int solve_damage(double S, double B, double wf, double aN, double aT,
   const double tol = 1e-13 * dmax(B, 1.0);
   int it;
   w = wmax_of(d, aN, aT, wN0, wT0, &dw);
-  h = (1.0 - d) * S - B * exp(-w / wf);
+  ex = (w > 0.0) ? exp(-w / wf) : 1.0; /* exp(-0) = 1 exactly */
+  h = (1.0 - d) * S - B * ex;
   if (!(h > 0.0)) {
     *d_out = d_old;
     return 0;
   }
   for (it = 0; it < 200; it++) {
     double dn;
-    w = wmax_of(d, aN, aT, wN0, wT0, &dw);
-    ex = exp(-w / wf);
-    h = (1.0 - d) * S - B * ex;
+    if (it > 0) { /* the first iterate is d_old, evaluated above */
+      w = wmax_of(d, aN, aT, wN0, wT0, &dw);
+      ex = (w > 0.0) ? exp(-w / wf) : 1.0;
+      h = (1.0 - d) * S - B * ex;
+    }
     if (fabs(h) <= tol) {
       *d_out = d;
       return 1;
@@ -418,23 +512,88 @@ double ldpmp_facet_overstress(const ldpmp_facet_integrator *w,
   return phi_num / m->f_t;
 }
 
-int ldpmp_facet_finish(const ldpmp_facet_integrator *w, double length,
-                       const double eps_old[4], const double eps_new[4],
-                       const ldpmp_facet_state *old, ldpmp_facet_state *s,
-                       double Ehat, double d_given, double sigma[4],
-                       double tangent[16], ldpmp_facet_stats *stats) {
-  const ldpmp_material *m = w->m;
-  const int vd = (m->split == LDPMP_SPLIT_VD);
-  const double alpha = m->alpha;
-  double eD[3], eD_old[3], sD[3], eV, eV_old, eNeq, eT, K, sV, slope = 0.0;
-  double C[16];
-  double d = old->damage, fac_all = 1.0, fac_T = 1.0;
-  int tension = 1, on_compaction = 0, i, j;
-  double psi, psiV, psiD[3];
-  size_t mu;
+#if defined(__GNUC__)
+#define LDPMP_ALWAYS_INLINE inline __attribute__((always_inline))
+#else
+#define LDPMP_ALWAYS_INLINE inline
+#endif
 
-  ldpmp_facet_dev_strain(m, eps_new, eD);
-  ldpmp_facet_dev_strain(m, eps_old, eD_old);
+/* w_f(omega) of Eq. 27, as ldpmp_material_wf (same expression), inline */
+static inline double wf_of(const ldpmp_material *m, double omega) {
+  double r;
+  if (omega < 0.0) {
+    omega = 0.0;
+  }
+  if (omega > 0.5 * M_PI_VALUE) {
+    omega = 0.5 * M_PI_VALUE;
+  }
+  if (m->n_t == 0.0) {
+    return m->w_fs;
+  }
+  r = (0.5 * M_PI_VALUE - omega) / (0.5 * M_PI_VALUE + omega);
+  return m->w_ft + (m->w_fs - m->w_ft) * pow(r, m->n_t); /* Eq. 27 */
+}
+
+/* sigma_t0 of the rationalised Eq. 30 (as ldpmp_material_strength_t0) from
+ * c = cos omega, s = sin omega, with the material constants precomputed:
+ * no trigonometric call when omega comes from a stress ratio (Eq. 23). */
+static inline double strength_t0_cs(const ldpmp_facet_integrator *w, double c,
+                                    double s) {
+  const double u = w->st_saft * c;
+  const double q = w->st_xi2 * s + u;
+  const double N0 = w->st_saftxi2 * c + w->st_xi3 * s;
+  double R = w->st_2xi1sq * (q * q + u * u - w->st_xi3 * s * s);
+  if (R < 0.0) {
+    R = 0.0;
+  }
+  return w->st_num / (sqrt(R) - N0);
+}
+
+/* Frictional strength of Eq. 36/37 (as ldpmp_material_friction_s0), inline */
+static inline double friction_s0_of(const ldpmp_material *m, double sigma_N) {
+  if (m->friction == LDPMP_FRICTION_LINEAR) {
+    return m->f_s - sigma_N * m->mu0; /* Eq. 37 */
+  }
+  return m->f_s + m->mu0 * m->f_Nc0 * (-expm1(sigma_N / m->f_Nc0)); /* Eq. 36 */
+}
+
+static inline double step_modulus_of(const ldpmp_material *m,
+                                     const ldpmp_facet_state *old) {
+  double K = m->E_V;
+  if (m->compaction && old->compacted && old->sigma[0] + old->sigma[1] < 0.0) {
+    double sl;
+    (void)ldpmp_material_compaction_boundary(m, old->epsN_eq_min, &sl);
+    if (isfinite(sl) && sl > K) {
+      K = sl;
+    }
+  }
+  return K;
+}
+
+static inline void dev_strain_of(int vd, const double eps[4], double eps_D[3]) {
+  eps_D[0] = vd ? eps[1] - eps[0] : 0.0; /* Eq. 5 */
+  eps_D[1] = eps[2];
+  eps_D[2] = eps[3];
+}
+
+/* The body of ldpmp_facet_finish. eD / eD_old: deviatoric strains of
+ * eps_new / eps_old. psiD_given: the stored deviatoric energy of s's unit
+ * stresses (explicit_chain accumulates it on the fly), NULL to compute it
+ * here. Always inlined, so that each caller gets its own copy. */
+static LDPMP_ALWAYS_INLINE int finish_impl(
+    const ldpmp_facet_integrator *w, double length, const double eps_old[4],
+    const double eps_new[4], const double eD[3], const double eD_old[3],
+    const ldpmp_facet_state *old, ldpmp_facet_state *s, double Ehat,
+    double d_given, const double *psiD_given, double sigma[4],
+    double tangent[16], ldpmp_facet_stats *stats) {
+  const ldpmp_material *m = w->m;
+  const int vd = w->vd;
+  const double alpha = m->alpha;
+  double sD[3], eV, eV_old, eNeq, eT, K, sV, slope = 0.0;
+  double d = old->damage, fac_all = 1.0, fac_T = 1.0;
+  int tension = 1, on_compaction = 0, i;
+  double psi, psiV, psiD[3];
+
   for (i = 0; i < 3; i++) {
     sD[i] = s->sig_D_eff[i];
   }
@@ -445,19 +604,8 @@ int ldpmp_facet_finish(const ldpmp_facet_integrator *w, double length,
   eT = sqrt(eD[1] * eD[1] + eD[2] * eD[2]);
 
   /* volumetric part, Eq. 9/13, with the compaction unloading modulus */
-  K = ldpmp_facet_step_modulus(m, old);
+  K = step_modulus_of(m, old);
   sV = old->sig_V_eff + K * (eV - eV_old);
-
-  memset(C, 0, sizeof(C));
-  if (vd) {
-    C[0 * 4 + 0] = K;
-    C[1 * 4 + 1] = Ehat;
-    C[1 * 4 + 0] = -Ehat;
-  } else {
-    C[0 * 4 + 1] = K;
-  }
-  C[2 * 4 + 2] = Ehat;
-  C[3 * 4 + 3] = Ehat;
 
   /* compaction boundary, Eq. 34: sigma_N >= sigma_bc(eps_N^eq) */
   if (m->compaction && eNeq < 0.0) {
@@ -465,12 +613,6 @@ int ldpmp_facet_finish(const ldpmp_facet_integrator *w, double length,
     if (isfinite(bc) && sV + sD[0] < bc) {
       sV = bc - sD[0];
       on_compaction = 1;
-      if (vd) {
-        C[0 * 4 + 0] = slope * (1.0 - alpha) + Ehat;
-        C[0 * 4 + 1] = slope * alpha - Ehat;
-      } else {
-        C[0 * 4 + 1] = slope;
-      }
     }
   }
   s->sig_V_eff = sV;
@@ -482,37 +624,60 @@ int ldpmp_facet_finish(const ldpmp_facet_integrator *w, double length,
   /* fracture (Eqs. 25-33) and friction (Eqs. 35-37) */
   {
     const double sN = sV + sD[0];
-    const double T = sqrt(sD[1] * sD[1] + sD[2] * sD[2]);
-    double aN = 0.0, aT = 0.0, S, B = 0.0, wf = 1.0;
     tension = (sN > 0.0);
-    aT = length * T / m->E_D;
-    if (tension) {
-      aN = length * dmax(0.0, sV / m->E_V + sD[0] / m->E_D);
-    }
-    if (m->fracture) {
-      /* Eq. 26 from the history maxima; Eq. 27 */
-      const double om_h =
-          atan2(s->epsN_eq_max, sqrt(alpha) * s->epsT_max);
-      wf = ldpmp_material_wf(m, om_h);
+    if (m->fracture || d > 0.0) {
+      const double T = sqrt(sD[1] * sD[1] + sD[2] * sD[2]);
+      const double aT = length * T * w->inv_E_D;
+      double aN = 0.0, S, B = 0.0;
       if (tension) {
-        const double om = atan2(sqrt(alpha) * sN, T); /* Eq. 23 */
-        S = sqrt(sN * sN + T * T / alpha);            /* Eq. 22 */
-        B = ldpmp_material_strength_t0(m, om);        /* Eq. 30 */
-      } else {
-        S = T;
-        B = dmax(0.0, ldpmp_material_friction_s0(m, sN)); /* Eq. 36/37 */
+        aN = length * dmax(0.0, sV * w->inv_E_V + sD[0] * w->inv_E_D);
       }
-      if (!isnan(d_given)) {
-        d = dmin(1.0, dmax(old->damage, d_given)); /* overstress ODE */
-      } else if (solve_damage(S, B, wf, aN, aT, old->wN_max, old->wT_max,
-                              old->damage, &d) &&
-                 stats != NULL) {
-        stats->damage_solves++;
+      if (m->fracture) {
+        double wlo, bound;
+        if (tension) {
+          S = sqrt(sN * sN + T * T / alpha); /* Eq. 22 */
+          bound = w->strength_lo;            /* <= Eq. 30 at any omega */
+        } else {
+          S = T;
+          B = dmax(0.0, friction_s0_of(m, sN)); /* Eq. 36/37 */
+          bound = (1.0 - 1e-9) * B;
+        }
+        /* Elastic-domain test, exact in effect: the boundary value at
+         * d_old is B exp(-w_max(d_old)/w_f) >= bound exp(-w_max/w_f,lo); a
+         * trial stress below that leaves d = d_old, as the solve would
+         * (h(d_old) <= 0), without Eq. 26-27 (atan2, pow) or Eq. 30. */
+        wlo = wmax_of(d, aN, aT, old->wN_max, old->wT_max, NULL);
+        if (wlo > 0.0) {
+          bound *= exp(-wlo * w->inv_wf_lo);
+        }
+        if (!isnan(d_given)) {
+          d = dmin(1.0, dmax(old->damage, d_given)); /* overstress ODE */
+        } else if (!((1.0 - d) * S <= bound)) {
+          /* Eq. 26 from the history maxima; Eq. 27 */
+          const double wf =
+              wf_of(m, atan2(s->epsN_eq_max, w->sqrt_alpha * s->epsT_max));
+          if (tension) {
+            /* Eq. 23: tan omega = sqrt(alpha) sigma_N / sigma_T, so cos
+             * and sin of omega are ratios: no atan2, cos, sin */
+            const double y = w->sqrt_alpha * sN;
+            const double inv_r = 1.0 / sqrt(y * y + T * T);
+            B = strength_t0_cs(w, T * inv_r, y * inv_r); /* Eq. 30 */
+          }
+          if (solve_damage(S, B, wf, aN, aT, old->wN_max, old->wT_max,
+                           old->damage, &d) &&
+              stats != NULL) {
+            stats->damage_solves++;
+          }
+        }
       }
+      s->wN_max = dmax(old->wN_max, d * aN);
+      s->wT_max = dmax(old->wT_max, d * aT);
+    } else {
+      /* d = 0 and no fracture: d aN = d aT = 0 */
+      s->wN_max = dmax(old->wN_max, 0.0);
+      s->wT_max = dmax(old->wT_max, 0.0);
     }
     s->damage = d;
-    s->wN_max = dmax(old->wN_max, d * aN);
-    s->wT_max = dmax(old->wT_max, d * aT);
     s->w_eq_max = sqrt(s->wN_max * s->wN_max + s->wT_max * s->wT_max); /* Eq. 28 */
   }
   if (tension) {
@@ -529,29 +694,19 @@ int ldpmp_facet_finish(const ldpmp_facet_integrator *w, double length,
   sigma[2] = fac_T * sD[1];
   sigma[3] = fac_T * sD[2];
   /* crack strains, Eq. 29: eps - sigma/E - eps_creep */
-  s->eps_crack[0] = (1.0 - fac_all) * sV / m->E_V;
-  s->eps_crack[1] = (1.0 - fac_all) * sD[0] / m->E_D;
-  s->eps_crack[2] = (1.0 - fac_T) * sD[1] / m->E_D;
-  s->eps_crack[3] = (1.0 - fac_T) * sD[2] / m->E_D;
+  s->eps_crack[0] = (1.0 - fac_all) * sV * w->inv_E_V;
+  s->eps_crack[1] = (1.0 - fac_all) * sD[0] * w->inv_E_D;
+  s->eps_crack[2] = (1.0 - fac_T) * sD[1] * w->inv_E_D;
+  s->eps_crack[3] = (1.0 - fac_T) * sD[2] * w->inv_E_D;
   for (i = 0; i < 3; i++) {
-    s->eps_creep[i] = eD[i] - sD[i] / m->E_D;
+    s->eps_creep[i] = eD[i] - sD[i] * w->inv_E_D;
   }
 
   /* energies: work by the trapezoidal rule, stored energy of the state */
-  {
-    double de[4], so[4];
-    de[0] = eV - eV_old;
-    de[1] = eD[0] - eD_old[0];
-    de[2] = eD[1] - eD_old[1];
-    de[3] = eD[2] - eD_old[2];
-    for (i = 0; i < 4; i++) {
-      so[i] = old->sigma[i];
-    }
-    s->work = old->work;
-    for (i = 0; i < 4; i++) {
-      s->work += 0.5 * (so[i] + sigma[i]) * de[i];
-    }
-  }
+  s->work = old->work + 0.5 * (old->sigma[0] + sigma[0]) * (eV - eV_old);
+  s->work += 0.5 * (old->sigma[1] + sigma[1]) * (eD[0] - eD_old[0]);
+  s->work += 0.5 * (old->sigma[2] + sigma[2]) * (eD[1] - eD_old[1]);
+  s->work += 0.5 * (old->sigma[3] + sigma[3]) * (eD[2] - eD_old[2]);
   {
     double Kc = m->E_V;
     if (s->compacted && sigma[0] + sigma[1] < 0.0) {
@@ -560,12 +715,21 @@ int ldpmp_facet_finish(const ldpmp_facet_integrator *w, double length,
       if (isfinite(sl) && sl > Kc) {
         Kc = sl;
       }
+      psiV = 0.5 * sV * sV / Kc;
+    } else {
+      psiV = 0.5 * sV * sV * w->inv_E_V;
     }
-    psiV = 0.5 * sV * sV / Kc;
-    for (i = 0; i < 3; i++) {
-      psiD[i] = 0.5 * m->E_long_eff * eD[i] * eD[i];
-      for (mu = 0; mu < m->chain_count; mu++) {
-        psiD[i] += 0.5 * s->sig_mu[mu][i] * s->sig_mu[mu][i] * w->inv_E[mu];
+    if (psiD_given != NULL) {
+      for (i = 0; i < 3; i++) {
+        psiD[i] = psiD_given[i];
+      }
+    } else {
+      size_t mu;
+      for (i = 0; i < 3; i++) {
+        psiD[i] = 0.5 * m->E_long_eff * eD[i] * eD[i];
+        for (mu = 0; mu < m->chain_count; mu++) {
+          psiD[i] += 0.5 * s->sig_mu[mu][i] * s->sig_mu[mu][i] * w->inv_E[mu];
+        }
       }
     }
     psi = fac_all * (psiV + psiD[0]) + fac_T * (psiD[1] + psiD[2]);
@@ -577,6 +741,28 @@ int ldpmp_facet_finish(const ldpmp_facet_integrator *w, double length,
     s->sigma[i] = sigma[i];
   }
   if (tangent != NULL) {
+    /* consistent viscoelastic / compaction part, secant damage factor
+     * (rows V, ND: fac_all; rows M, L: fac_T) */
+    double C[16];
+    int j;
+    memset(C, 0, sizeof(C));
+    if (vd) {
+      C[0 * 4 + 0] = K;
+      C[1 * 4 + 1] = Ehat;
+      C[1 * 4 + 0] = -Ehat;
+    } else {
+      C[0 * 4 + 1] = K;
+    }
+    C[2 * 4 + 2] = Ehat;
+    C[3 * 4 + 3] = Ehat;
+    if (on_compaction) {
+      if (vd) {
+        C[0 * 4 + 0] = slope * (1.0 - alpha) + Ehat;
+        C[0 * 4 + 1] = slope * alpha - Ehat;
+      } else {
+        C[0 * 4 + 1] = slope;
+      }
+    }
     for (i = 0; i < 4; i++) {
       const double f = (i < 2) ? fac_all : fac_T;
       for (j = 0; j < 4; j++) {
@@ -585,6 +771,18 @@ int ldpmp_facet_finish(const ldpmp_facet_integrator *w, double length,
     }
   }
   return LDPMP_SUCCESS;
+}
+
+int ldpmp_facet_finish(const ldpmp_facet_integrator *w, double length,
+                       const double eps_old[4], const double eps_new[4],
+                       const ldpmp_facet_state *old, ldpmp_facet_state *s,
+                       double Ehat, double d_given, double sigma[4],
+                       double tangent[16], ldpmp_facet_stats *stats) {
+  double eD[3], eD_old[3];
+  dev_strain_of(w->vd, eps_new, eD);
+  dev_strain_of(w->vd, eps_old, eD_old);
+  return finish_impl(w, length, eps_old, eps_new, eD, eD_old, old, s, Ehat,
+                     d_given, NULL, sigma, tangent, stats);
 }
 
 int ldpmp_facet_integrator_create(const ldpmp_material *m,
@@ -612,9 +810,45 @@ int ldpmp_facet_integrator_create(const ldpmp_material *m,
     for (mu = 0; mu < m->chain_count; mu++) {
       w->inv_E[mu] = 1.0 / m->chain[mu].E_mu;
       w->inv_theta[mu] = 1.0 / m->chain[mu].theta_mu;
+      w->half_inv_E[mu] = 0.5 * w->inv_E[mu];
+      w->inv_theta_min = (mu == 0) ? w->inv_theta[0]
+                                   : dmin(w->inv_theta_min, w->inv_theta[mu]);
     }
     w->state_bytes = offsetof(ldpmp_facet_state, sig_mu) +
                      m->chain_count * sizeof(double[3]);
+  }
+  w->vd = (m->split == LDPMP_SPLIT_VD);
+  w->eyring = isfinite(m->sigma_D0);
+  w->inv_sigma_D0 = w->eyring ? 1.0 / m->sigma_D0 : 0.0;
+  w->inv_E_V = 1.0 / m->E_V;
+  w->inv_E_D = 1.0 / m->E_D;
+  w->sqrt_alpha = sqrt(m->alpha);
+  if (m->fracture) {
+    /* the constants of ldpmp_material_strength_t0, same expressions */
+    const double ft = m->f_t, fs = m->f_s, mu = m->mu0;
+    const double xi1 = mu * ft - fs;
+    const double xi2 = 2.0 * mu * ft - fs;
+    const double xi3 = 2.0 * mu * mu * ft * ft - fs * fs;
+    const int samples = 4096;
+    double lo = INFINITY, slope = 0.0, wf_lo;
+    int k;
+    w->st_num = ft * (xi2 * xi2 - 2.0 * xi3);
+    w->st_2xi1sq = 2.0 * xi1 * xi1;
+    w->st_xi2 = xi2;
+    w->st_xi3 = xi3;
+    w->st_saft = w->sqrt_alpha * ft;
+    w->st_saftxi2 = w->sqrt_alpha * ft * xi2;
+    /* a lower bound of sigma_t0 on [0, pi/2]: the sampled minimum less
+     * half a sample spacing times the largest sampled slope, less 1% */
+    for (k = 0; k <= samples; k++) {
+      const double om = 0.5 * M_PI_VALUE * (double)k / (double)samples;
+      lo = dmin(lo, ldpmp_material_strength_t0(m, om));
+      slope = dmax(slope, fabs(ldpmp_facet_strength_t0_domega(m, om)));
+    }
+    lo -= 0.5 * (0.5 * M_PI_VALUE / (double)samples) * slope;
+    w->strength_lo = (lo > 0.0 && isfinite(lo)) ? 0.99 * lo : 0.0;
+    wf_lo = dmin(m->w_ft, m->w_fs);
+    w->inv_wf_lo = 1.0 / wf_lo;
   }
   if (opt != NULL) {
     w->opt = *opt;
@@ -661,6 +895,33 @@ ldpmp_integrator_kind ldpmp_facet_integrator_kind(
   return w->kind;
 }
 
+/* The argument checks of ldpmp_facet_advance, in their order, with their
+ * messages (the slow path: called only if the one-line test fails). */
+static int advance_check_args(const ldpmp_material *m, double length,
+                              const double eps_old[4], const double eps_new[4],
+                              double dt) {
+  int i;
+  if (!(dt >= 0.0) || !isfinite(dt)) {
+    return LDPMP_ERROR(LDPMP_EINVAL, "facet advance: dt must be >= 0 (got %g s)", dt);
+  }
+  if (m->fracture && !(length > 0.0 && isfinite(length))) {
+    return LDPMP_ERROR(LDPMP_EINVAL,
+                       "facet advance: length must be positive (got %g m)", length);
+  }
+  for (i = 0; i < 4; i++) {
+    if (!isfinite(eps_old[i]) || !isfinite(eps_new[i])) {
+      return LDPMP_ERROR(LDPMP_ENUMERIC,
+                         "facet advance: non-finite strain component %d", i);
+    }
+  }
+  return LDPMP_SUCCESS;
+}
+
+/* 0 if every x[i] is finite, NaN otherwise (0 * inf = 0 * NaN = NaN) */
+static inline double zero_if_finite4(const double x[4]) {
+  return (0.0 * x[0] + 0.0 * x[1]) + (0.0 * x[2] + 0.0 * x[3]);
+}
+
 int ldpmp_facet_advance(ldpmp_facet_integrator *w, double length,
                         const double eps_old[4], const double eps_new[4],
                         double dt, const ldpmp_facet_state *old,
@@ -677,29 +938,25 @@ int ldpmp_facet_advance(ldpmp_facet_integrator *w, double length,
   }
   m = w->m;
 
-  if (!(dt >= 0.0) || !isfinite(dt)) {
-    return LDPMP_ERROR(LDPMP_EINVAL, "facet advance: dt must be >= 0 (got %g s)", dt);
-  }
-  if (m->fracture && !(length > 0.0 && isfinite(length))) {
-    return LDPMP_ERROR(LDPMP_EINVAL,
-                       "facet advance: length must be positive (got %g m)", length);
-  }
-  for (i = 0; i < 4; i++) {
-    if (!isfinite(eps_old[i]) || !isfinite(eps_new[i])) {
-      return LDPMP_ERROR(LDPMP_ENUMERIC,
-                         "facet advance: non-finite strain component %d", i);
+  /* dt >= 0 finite, strains finite, length > 0 with fracture: one test on
+   * the hot path, the detailed one (first failure, its message) if it fails */
+  if (!(dt >= 0.0) ||
+      !(0.0 * dt + zero_if_finite4(eps_old) + zero_if_finite4(eps_new) == 0.0) ||
+      (m->fracture && !(length > 0.0 && isfinite(length)))) {
+    rc = advance_check_args(m, length, eps_old, eps_new, dt);
+    if (rc != LDPMP_SUCCESS) {
+      return rc;
     }
   }
-  /* copy only the fields in use (the units beyond chain_count stay 0) */
-  memcpy(&s, old, w->state_bytes);
-  ldpmp_facet_dev_strain(m, eps_old, eD_old);
-  ldpmp_facet_dev_strain(m, eps_new, eD_new);
+  dev_strain_of(w->vd, eps_old, eD_old);
+  dev_strain_of(w->vd, eps_new, eD_new);
   if (stats != NULL) {
     stats->advances++;
   }
   if (w->kind == LDPMP_INTEGRATOR_CVODE && dt > 0.0 &&
       (m->chain_count > 0 || w->overstress)) {
     ldpmp_facet_step c;
+    memcpy(&s, old, w->state_bytes);
     for (i = 0; i < 4; i++) {
       c.eps_old[i] = eps_old[i];
       c.rate[i] = (eps_new[i] - eps_old[i]) / dt;
@@ -709,17 +966,31 @@ int ldpmp_facet_advance(ldpmp_facet_integrator *w, double length,
     c.K = ldpmp_facet_step_modulus(m, old);
     rc = ldpmp_facet_cvode_chain(w, &c, eD_old, eD_new, dt, old, &s, &Ehat,
                                  w->overstress ? &d_ode : NULL, stats);
+    if (rc == LDPMP_SUCCESS) {
+      rc = finish_impl(w, length, eps_old, eps_new, eD_new, eD_old, old, &s,
+                       Ehat, d_ode, NULL, sig,
+                       tangent != NULL ? tan_local : NULL, stats);
+    }
   } else {
-    rc = explicit_chain(w, eD_old, eD_new, dt, old, &s, &Ehat);
+    /* the explicit hot path: every field of s is written below (chain,
+     * finish) except h_last, the CVODE step memory, which passes through */
+    double psiD[3] = {0.0, 0.0, 0.0};
+    s.h_last = old->h_last;
+    /* the padding after `compacted` (deterministic bytes in checkpoints) */
+    memset((char *)&s + offsetof(ldpmp_facet_state, compacted), 0,
+           offsetof(ldpmp_facet_state, sig_mu) -
+               offsetof(ldpmp_facet_state, compacted));
+    rc = explicit_chain(w, eD_old, eD_new, dt, old, &s, &Ehat, psiD);
     if (stats != NULL) {
       stats->steps++;
     }
+    if (rc == LDPMP_SUCCESS) {
+      rc = finish_impl(w, length, eps_old, eps_new, eD_new, eD_old, old, &s,
+                       Ehat, NAN, psiD, sig, tangent != NULL ? tan_local : NULL,
+                       stats);
+    }
   }
-  if (rc == LDPMP_SUCCESS) {
-    rc = ldpmp_facet_finish(w, length, eps_old, eps_new, old, &s, Ehat, d_ode,
-                            sig, tangent != NULL ? tan_local : NULL, stats);
-  }
-  if (rc == LDPMP_SUCCESS) {
+  if (rc == LDPMP_SUCCESS && !(zero_if_finite4(sig) == 0.0)) {
     for (i = 0; i < 4; i++) {
       if (!isfinite(sig[i])) {
         rc = LDPMP_ERROR(LDPMP_ENUMERIC,

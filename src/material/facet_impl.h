@@ -14,8 +14,30 @@ struct ldpmp_facet_integrator {
   void *cvode; /* adapter workspace (facet_cvode.c), NULL for explicit */
   double inv_E[LDPMP_CHAIN_MAX];     /* 1/E_mu */
   double inv_theta[LDPMP_CHAIN_MAX]; /* 1/theta_mu */
+  double half_inv_E[LDPMP_CHAIN_MAX]; /* 0.5/E_mu */
+  double inv_theta_min; /* min over the units of 1/theta_mu (0: no units) */
   size_t state_bytes; /* bytes of a state that carry information */
   int overstress;     /* cvode + fracture + overstress_time > 0 */
+  /* Constants of the material derived once at creation, so that the hot
+   * path of ldpmp_facet_advance has no divisions by material constants and
+   * no repeated square roots (the material must not change afterwards). */
+  int vd;               /* m->split == LDPMP_SPLIT_VD */
+  int eyring;           /* sigma_D0 finite: nonlinear shift factor */
+  double inv_sigma_D0;  /* 1/sigma_D0, 1/Pa */
+  double inv_E_V;       /* 1/E_V, 1/Pa */
+  double inv_E_D;       /* 1/E_D, 1/Pa */
+  double sqrt_alpha;    /* sqrt(E_D/E_V) */
+  /* rationalised Eq. 30 as a function of (cos omega, sin omega) */
+  double st_num;        /* f_t (xi2^2 - 2 xi3), Pa^3 */
+  double st_2xi1sq;     /* 2 xi1^2, Pa^2 */
+  double st_xi2;        /* 2 mu0 f_t - f_s, Pa */
+  double st_xi3;        /* 2 mu0^2 f_t^2 - f_s^2, Pa^2 */
+  double st_saft;       /* sqrt(alpha) f_t, Pa */
+  double st_saftxi2;    /* sqrt(alpha) f_t xi2, Pa^2 */
+  /* elastic-domain test: sigma_t0(omega) >= strength_lo for all omega and
+   * w_f(omega) >= wf_lo (Eq. 27 lies between w_ft and w_fs) */
+  double strength_lo;   /* Pa, a safe lower bound of Eq. 30 on [0, pi/2] */
+  double inv_wf_lo;     /* 1/min(w_ft, w_fs), 1/m */
 };
 
 /* 1/a_sigma(s) = sigma_D0 sinh(s/sigma_D0)/s (Eq. 12 inverted) at the
