@@ -185,21 +185,16 @@ static inline double inv_shift_of_x(double x) {
 
 /* Exponential algorithm, Eqs. 14-16, unit by unit, shift factor frozen at
  * t_n: one expm1 per unit, reused for exp(-x) (Eq. 16) and lambda (Eq. 15).
- * Writes s->sig_mu[0..M-1], s->sig_D_eff, *Ehat (Eq. 15) and psiD, the
- * stored deviatoric energy of the new unit stresses and the long-term unit
- * (accumulated here, in the same order as ldpmp_facet_finish would, so the
- * units are visited once). */
-static inline int explicit_chain(const ldpmp_facet_integrator *w,
-                                 const double eD_old[3], const double eD_new[3],
-                                 double dt, const ldpmp_facet_state *old,
-                                 ldpmp_facet_state *s, double *Ehat,
-                                 double psiD[3]) {
+ * Part 1, the transcendentals: the shift factor g = 1/a_sigma(t_n) and, per
+ * unit, x_mu = dt g / theta_mu and em_mu = expm1(-x_mu). Called first in the
+ * update, in a loop of its own, so that almost nothing is live across the
+ * calls (every floating-point register is caller-saved: no spills). */
+static inline int explicit_exps(const ldpmp_facet_integrator *w, double dt,
+                                const ldpmp_facet_state *old, double *dtg_out,
+                                double x[], double em[]) {
   const ldpmp_material *m = w->m;
   const size_t M = m->chain_count;
-  const double El = m->E_long_eff;
-  double g = 1.0, dE[3], Eh, dtg;
-  double s0, s1, s2, p0, p1, p2;
-  double em[LDPMP_CHAIN_MAX], x[LDPMP_CHAIN_MAX];
+  double g = 1.0, dtg;
   size_t mu;
   if (w->eyring) {
     /* sigma_D(t_n) of the state (kept in the state to avoid a unit loop) */
@@ -214,14 +209,31 @@ static inline int explicit_chain(const ldpmp_facet_integrator *w,
     }
   }
   /* x_mu = dt / (theta_mu a_sigma(t_n)), a = 1/g frozen at t_n; x is never
-   * NaN (dt, g finite) and expm1(-inf) = -1. The exponentials first, in a
-   * loop of their own: nothing else is live across the calls (every
-   * floating-point register is caller-saved). */
+   * NaN (dt, g finite) and expm1(-inf) = -1 */
   dtg = dt * g;
   for (mu = 0; mu < M; mu++) {
     x[mu] = dtg * w->inv_theta[mu];
     em[mu] = expm1(-x[mu]); /* exp(-x) - 1 */
   }
+  *dtg_out = dtg;
+  return LDPMP_SUCCESS;
+}
+
+/* Part 2, the units (no calls): writes s->sig_mu[0..M-1], s->sig_D_eff,
+ * *Ehat (Eq. 15) and psiD, the stored deviatoric energy of the new unit
+ * stresses and the long-term unit (accumulated here, in the order
+ * ldpmp_facet_finish would use, so the units are visited once). */
+static inline void explicit_units(const ldpmp_facet_integrator *w,
+                                  const double eD_old[3], const double eD_new[3],
+                                  double dtg, const double x[], const double em[],
+                                  const ldpmp_facet_state *old,
+                                  ldpmp_facet_state *s, double *Ehat,
+                                  double psiD[3]) {
+  const ldpmp_material *m = w->m;
+  const size_t M = m->chain_count;
+  const double El = m->E_long_eff;
+  double dE[3], Eh, s0, s1, s2, p0, p1, p2;
+  size_t mu;
   /* sums in scalars (registers), not through the output arrays */
   dE[0] = eD_new[0] - eD_old[0];
   dE[1] = eD_new[1] - eD_old[1];
@@ -292,7 +304,6 @@ static inline int explicit_chain(const ldpmp_facet_integrator *w,
   psiD[1] = p1;
   psiD[2] = p2;
   *Ehat = Eh;
-  return LDPMP_SUCCESS;
 }
 
 /* Damage on a boundary: find d in [d_old, 1] with
@@ -578,7 +589,7 @@ static inline void dev_strain_of(int vd, const double eps[4], double eps_D[3]) {
 
 /* The body of ldpmp_facet_finish. eD / eD_old: deviatoric strains of
  * eps_new / eps_old. psiD_given: the stored deviatoric energy of s's unit
- * stresses (explicit_chain accumulates it on the fly), NULL to compute it
+ * stresses (explicit_units accumulates it on the fly), NULL to compute it
  * here. Always inlined, so that each caller gets its own copy. */
 static LDPMP_ALWAYS_INLINE int finish_impl(
     const ldpmp_facet_integrator *w, double length, const double eps_old[4],
@@ -917,11 +928,6 @@ static int advance_check_args(const ldpmp_material *m, double length,
   return LDPMP_SUCCESS;
 }
 
-/* 0 if every x[i] is finite, NaN otherwise (0 * inf = 0 * NaN = NaN) */
-static inline double zero_if_finite4(const double x[4]) {
-  return (0.0 * x[0] + 0.0 * x[1]) + (0.0 * x[2] + 0.0 * x[3]);
-}
-
 int ldpmp_facet_advance(ldpmp_facet_integrator *w, double length,
                         const double eps_old[4], const double eps_new[4],
                         double dt, const ldpmp_facet_state *old,
@@ -939,23 +945,26 @@ int ldpmp_facet_advance(ldpmp_facet_integrator *w, double length,
   m = w->m;
 
   /* dt >= 0 finite, strains finite, length > 0 with fracture: one test on
-   * the hot path, the detailed one (first failure, its message) if it fails */
+   * the hot path (a sum of finite numbers is finite unless it overflows,
+   * then the detailed test passes too), the detailed one (first failure,
+   * its message) if it fails */
   if (!(dt >= 0.0) ||
-      !(0.0 * dt + zero_if_finite4(eps_old) + zero_if_finite4(eps_new) == 0.0) ||
+      !isfinite(dt + ((eps_old[0] + eps_old[1]) + (eps_old[2] + eps_old[3])) +
+                ((eps_new[0] + eps_new[1]) + (eps_new[2] + eps_new[3]))) ||
       (m->fracture && !(length > 0.0 && isfinite(length)))) {
     rc = advance_check_args(m, length, eps_old, eps_new, dt);
     if (rc != LDPMP_SUCCESS) {
       return rc;
     }
   }
-  dev_strain_of(w->vd, eps_old, eD_old);
-  dev_strain_of(w->vd, eps_new, eD_new);
   if (stats != NULL) {
     stats->advances++;
   }
   if (w->kind == LDPMP_INTEGRATOR_CVODE && dt > 0.0 &&
       (m->chain_count > 0 || w->overstress)) {
     ldpmp_facet_step c;
+    dev_strain_of(w->vd, eps_old, eD_old);
+    dev_strain_of(w->vd, eps_new, eD_new);
     memcpy(&s, old, w->state_bytes);
     for (i = 0; i < 4; i++) {
       c.eps_old[i] = eps_old[i];
@@ -972,25 +981,31 @@ int ldpmp_facet_advance(ldpmp_facet_integrator *w, double length,
                        tangent != NULL ? tan_local : NULL, stats);
     }
   } else {
-    /* the explicit hot path: every field of s is written below (chain,
-     * finish) except h_last, the CVODE step memory, which passes through */
-    double psiD[3] = {0.0, 0.0, 0.0};
-    s.h_last = old->h_last;
-    /* the padding after `compacted` (deterministic bytes in checkpoints) */
-    memset((char *)&s + offsetof(ldpmp_facet_state, compacted), 0,
-           offsetof(ldpmp_facet_state, sig_mu) -
-               offsetof(ldpmp_facet_state, compacted));
-    rc = explicit_chain(w, eD_old, eD_new, dt, old, &s, &Ehat, psiD);
+    /* the explicit hot path: the exponentials first, then every field of s
+     * is written (units, finish) except h_last, the CVODE step memory,
+     * which passes through */
+    double psiD[3] = {0.0, 0.0, 0.0}, dtg = 0.0;
+    double x[LDPMP_CHAIN_MAX], em[LDPMP_CHAIN_MAX];
+    rc = explicit_exps(w, dt, old, &dtg, x, em);
     if (stats != NULL) {
       stats->steps++;
     }
     if (rc == LDPMP_SUCCESS) {
+      dev_strain_of(w->vd, eps_old, eD_old);
+      dev_strain_of(w->vd, eps_new, eD_new);
+      s.h_last = old->h_last;
+      /* the padding after `compacted` (deterministic bytes in checkpoints) */
+      memset((char *)&s + offsetof(ldpmp_facet_state, compacted), 0,
+             offsetof(ldpmp_facet_state, sig_mu) -
+                 offsetof(ldpmp_facet_state, compacted));
+      explicit_units(w, eD_old, eD_new, dtg, x, em, old, &s, &Ehat, psiD);
       rc = finish_impl(w, length, eps_old, eps_new, eD_new, eD_old, old, &s,
                        Ehat, NAN, psiD, sig, tangent != NULL ? tan_local : NULL,
                        stats);
     }
   }
-  if (rc == LDPMP_SUCCESS && !(zero_if_finite4(sig) == 0.0)) {
+  if (rc == LDPMP_SUCCESS &&
+      !isfinite((sig[0] + sig[1]) + (sig[2] + sig[3]))) {
     for (i = 0; i < 4; i++) {
       if (!isfinite(sig[i])) {
         rc = LDPMP_ERROR(LDPMP_ENUMERIC,
