@@ -954,8 +954,8 @@ int ldpmp_lattice_evaluate(ldpmp_lattice *L, const double *u, double dt,
   size_t ndmax = 6 * L->max_stencil;
   double *Kl = L->scratch;
   double *fl = Kl + ndmax * ndmax;
-  double *Bf = fl + ndmax;      /* 4 x nd */
-  double *CB = Bf + 4 * ndmax;  /* 4 x nd (only rows used) */
+  double *H = fl + ndmax;  /* sum_k w C[0][x] B_x (nd) */
+  double *H2 = H + ndmax;  /* sum_k w C[x][0] B_x (nd) */
   for (size_t e = 0; e < L->elem_count; e++) {
     const size_t *nodes = L->elem_nodes + L->elem_node_ptr[e];
     size_t ns = L->elem_node_ptr[e + 1] - L->elem_node_ptr[e];
@@ -963,9 +963,13 @@ int ldpmp_lattice_evaluate(ldpmp_lattice *L, const double *u, double dt,
     memset(fl, 0, nd * sizeof(double));
     if (kvalues) {
       memset(Kl, 0, nd * nd * sizeof(double));
+      memset(H, 0, 2 * ndmax * sizeof(double));
     }
     const double *bv = L->vd ? L->elem_bv + 6 * L->elem_node_ptr[e] : NULL;
-    int r0 = L->vd ? 0 : 1;
+    double s0sum = 0.0, c00sum = 0.0;
+    /* K = sum_k w B_k^T C_k B_k with B_k = [bv; B3_k] and bv shared by the
+       element's facets: the bv-bv, bv-B3 and B3-B3 parts are accumulated
+       separately (B3_k lives on the 12 DOFs of nodes i, j) */
     for (size_t p = L->elem_facet_ptr[e]; p < L->elem_facet_ptr[e + 1];
          p++) {
       size_t k = L->elem_facets[p];
@@ -973,58 +977,59 @@ int ldpmp_lattice_evaluate(ldpmp_lattice *L, const double *u, double dt,
       facet_generalised(L, k, s, kvalues ? C : NULL);
       double w = L->gamma_l[k];
       const double *B = L->B + 36 * k;
-      int li = L->facet_li[k], lj = L->facet_lj[k];
-      /* dense 4 x nd B of this facet */
-      memset(Bf, 0, 4 * nd * sizeof(double));
-      if (bv) {
-        memcpy(Bf, bv, nd * sizeof(double));
+      size_t idx[12];
+      for (int d = 0; d < 6; d++) {
+        idx[d] = 6 * (size_t)L->facet_li[k] + (size_t)d;
+        idx[6 + d] = 6 * (size_t)L->facet_lj[k] + (size_t)d;
       }
-      for (int r = 0; r < 3; r++) {
-        for (int d = 0; d < 6; d++) {
-          Bf[(1 + r) * nd + 6 * (size_t)li + d] = B[12 * r + d];
-          Bf[(1 + r) * nd + 6 * (size_t)lj + d] = B[12 * r + 6 + d];
-        }
-      }
-      for (int a = r0; a < 4; a++) {
-        double ws = w * s[a];
-        if (ws == 0.0) {
-          continue;
-        }
-        const double *row = Bf + a * nd;
-        for (size_t q = 0; q < nd; q++) {
-          fl[q] += ws * row[q];
-        }
+      s0sum += w * s[0];
+      for (int q = 0; q < 12; q++) {
+        fl[idx[q]] += w * (s[1] * B[q] + s[2] * B[12 + q] + s[3] * B[24 + q]);
       }
       if (!kvalues) {
         continue;
       }
-      /* CB = C Bf (rows r0..3) */
-      for (int a = r0; a < 4; a++) {
-        double *cb = CB + a * nd;
-        memset(cb, 0, nd * sizeof(double));
-        for (int b = r0; b < 4; b++) {
-          double c = w * C[4 * a + b];
-          if (c == 0.0) {
-            continue;
-          }
-          const double *row = Bf + b * nd;
-          for (size_t q = 0; q < nd; q++) {
-            cb[q] += c * row[q];
-          }
+      c00sum += w * C[0];
+      /* CB3 = w Cxx B3 (3 x 12), h = w C0x B3, h2 = w Cx0 B3 */
+      double CB3[36];
+      for (int a = 0; a < 3; a++) {
+        double c1 = w * C[4 * (a + 1) + 1], c2 = w * C[4 * (a + 1) + 2],
+               c3 = w * C[4 * (a + 1) + 3];
+        for (int q = 0; q < 12; q++) {
+          CB3[12 * a + q] = c1 * B[q] + c2 * B[12 + q] + c3 * B[24 + q];
         }
       }
-      /* Kl (column-major: Kl[col*nd + row]) += Bf^T CB */
-      for (int a = r0; a < 4; a++) {
-        const double *brow = Bf + a * nd;
-        const double *cb = CB + a * nd;
-        for (size_t col = 0; col < nd; col++) {
-          double c = cb[col];
-          if (c == 0.0) {
+      if (bv) {
+        double a1 = w * C[1], a2 = w * C[2], a3 = w * C[3];
+        double b1 = w * C[4], b2 = w * C[8], b3 = w * C[12];
+        for (int q = 0; q < 12; q++) {
+          H[idx[q]] += a1 * B[q] + a2 * B[12 + q] + a3 * B[24 + q];
+          H2[idx[q]] += b1 * B[q] + b2 * B[12 + q] + b3 * B[24 + q];
+        }
+      }
+      /* Kl[col q][row r] += sum_a B3[a][r] CB3[a][q] */
+      for (int q = 0; q < 12; q++) {
+        double *kc = Kl + idx[q] * nd;
+        double c0 = CB3[q], c1 = CB3[12 + q], c2 = CB3[24 + q];
+        for (int r = 0; r < 12; r++) {
+          kc[idx[r]] += B[r] * c0 + B[12 + r] * c1 + B[24 + r] * c2;
+        }
+      }
+    }
+    if (bv) {
+      for (size_t q = 0; q < nd; q++) {
+        fl[q] += s0sum * bv[q];
+      }
+      if (kvalues) {
+        for (size_t q = 0; q < nd; q++) {
+          double *kc = Kl + q * nd;
+          double cq = c00sum * bv[q] + H[q];
+          double bq = bv[q];
+          if (cq == 0.0 && bq == 0.0) {
             continue;
           }
-          double *kc = Kl + col * nd;
-          for (size_t row = 0; row < nd; row++) {
-            kc[row] += brow[row] * c;
+          for (size_t r = 0; r < nd; r++) {
+            kc[r] += bv[r] * cq + H2[r] * bq;
           }
         }
       }
