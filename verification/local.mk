@@ -65,7 +65,16 @@ EXTRA_DIST += tests/test_verify_cli.sh verification/run.sh \
 	verification/07-compaction/plot.py \
 	verification/04-poisson-ratio/meta verification/04-poisson-ratio/README.md \
 	verification/04-poisson-ratio/study.sh verification/04-poisson-ratio/analyse.py \
-	verification/04-poisson-ratio/specimen.cfg.in
+	verification/04-poisson-ratio/specimen.cfg.in \
+	verification/06-fracture-energy/meta verification/06-fracture-energy/README.md \
+	verification/06-fracture-energy/study.sh verification/06-fracture-energy/analyse.py \
+	verification/06-fracture-energy/prism.cfg.in \
+	verification/08-structure-integrators/meta \
+	verification/08-structure-integrators/README.md \
+	verification/08-structure-integrators/study.sh \
+	verification/08-structure-integrators/analyse.py \
+	verification/08-structure-integrators/creep.cfg.in \
+	verification/08-structure-integrators/tension.cfg.in
 
 clean-local: clean-verify
 clean-verify:

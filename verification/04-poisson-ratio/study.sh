@@ -30,7 +30,7 @@ for nu in 0.0 0.1 0.2 0.3 0.4 0.45; do one "vd_tet_$nu" vd "$nu" 0.25 tet; done
 # the per-particle-cell volumetric strain (the remedy for locking near 0.5)
 # has a much wider stencil; only in the full suite, with a time limit
 if [ "${STUDY_QUICK:-0}" -eq 0 ]; then
-  one vd_cell_0.45 vd 0.45 0.25 cell 300
+  one vd_cell_0.45 vd 0.45 0.25 cell 180
 fi
 for a in 1.0 0.6 0.3 0.15 0.05; do one "classical_$a" classical 0.2 "$a" tet; done
 "$PYTHON_VTK" "$STUDY_SRC/analyse.py" "$STUDY_OUT" "$STUDY_FIGDIR" "$STUDY"
