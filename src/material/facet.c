@@ -709,8 +709,10 @@ static LDPMP_ALWAYS_INLINE int finish_impl(
   s->eps_crack[1] = (1.0 - fac_all) * sD[0] * w->inv_E_D;
   s->eps_crack[2] = (1.0 - fac_T) * sD[1] * w->inv_E_D;
   s->eps_crack[3] = (1.0 - fac_T) * sD[2] * w->inv_E_D;
+  /* a division, not * inv_E_D: an elastic chain (sD = E_D eD) must give a
+   * creep strain of exactly 0, not round-off noise in the output fields */
   for (i = 0; i < 3; i++) {
-    s->eps_creep[i] = eD[i] - sD[i] * w->inv_E_D;
+    s->eps_creep[i] = eD[i] - sD[i] / m->E_D;
   }
 
   /* energies: work by the trapezoidal rule, stored energy of the state */
@@ -754,30 +756,26 @@ static LDPMP_ALWAYS_INLINE int finish_impl(
   if (tangent != NULL) {
     /* consistent viscoelastic / compaction part, secant damage factor
      * (rows V, ND: fac_all; rows M, L: fac_T) */
-    double C[16];
-    int j;
-    memset(C, 0, sizeof(C));
-    if (vd) {
-      C[0 * 4 + 0] = K;
-      C[1 * 4 + 1] = Ehat;
-      C[1 * 4 + 0] = -Ehat;
-    } else {
-      C[0 * 4 + 1] = K;
+    /* the nonzero entries of C times their row factor; f * 0 = +0 */
+    const double fa = fac_all, ft = fac_T;
+    for (i = 0; i < 16; i++) {
+      tangent[i] = 0.0;
     }
-    C[2 * 4 + 2] = Ehat;
-    C[3 * 4 + 3] = Ehat;
+    if (vd) {
+      tangent[0 * 4 + 0] = fa * K;
+      tangent[1 * 4 + 1] = fa * Ehat;
+      tangent[1 * 4 + 0] = fa * -Ehat;
+    } else {
+      tangent[0 * 4 + 1] = fa * K;
+    }
+    tangent[2 * 4 + 2] = ft * Ehat;
+    tangent[3 * 4 + 3] = ft * Ehat;
     if (on_compaction) {
       if (vd) {
-        C[0 * 4 + 0] = slope * (1.0 - alpha) + Ehat;
-        C[0 * 4 + 1] = slope * alpha - Ehat;
+        tangent[0 * 4 + 0] = fa * (slope * (1.0 - alpha) + Ehat);
+        tangent[0 * 4 + 1] = fa * (slope * alpha - Ehat);
       } else {
-        C[0 * 4 + 1] = slope;
-      }
-    }
-    for (i = 0; i < 4; i++) {
-      const double f = (i < 2) ? fac_all : fac_T;
-      for (j = 0; j < 4; j++) {
-        tangent[i * 4 + j] = f * C[i * 4 + j];
+        tangent[0 * 4 + 1] = fa * slope;
       }
     }
   }
