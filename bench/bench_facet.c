@@ -7,6 +7,7 @@
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <time.h>
 
@@ -87,6 +88,64 @@ static double updates_per_second(const ldpmp_material *m, ldpmp_integrator_kind 
   t1 = cpu_now();
   ldpmp_facet_integrator_destroy(&w);
   return (double)n / (t1 - t0);
+}
+
+/* Lattice-like pass: nf independent facets advanced one after the other in
+ * each of nsteps steps, with the tangent (as the lattice calls it), facet j
+ * on the history of strain_at scaled by 1 + 0.25 j/nf (cracks at different
+ * steps). Independent updates: this measures throughput, where the
+ * single-facet pass above measures the latency of a dependent chain (each
+ * update waits on the previous one's stresses for its shift factor).
+ * g_record as above (nf * nsteps entries, in update order). */
+static double lattice_updates_per_second(const ldpmp_material *m, int cracking,
+                                         long nf, long nsteps, double *g_record) {
+  ldpmp_facet_integrator *w = NULL;
+  ldpmp_facet_state *st = malloc(2 * (size_t)nf * sizeof(*st));
+  double *eps = malloc(2 * 4 * (size_t)nf * sizeof(double));
+  double sig[4], tan[16], t0, t1, base[4];
+  long k, j, u = 0;
+  if (st == NULL || eps == NULL ||
+      ldpmp_facet_integrator_create(m, LDPMP_INTEGRATOR_EXPLICIT, NULL, &w) !=
+          LDPMP_SUCCESS) {
+    fprintf(stderr, "bench_facet: out of memory or bad material\n");
+    free(st);
+    free(eps);
+    return NAN;
+  }
+  for (j = 0; j < nf; j++) {
+    ldpmp_facet_state_init(m, &st[2 * j]);
+    memset(&eps[8 * j], 0, 4 * sizeof(double));
+  }
+  t0 = cpu_now();
+  for (k = 1; k <= nsteps; k++) {
+    strain_at(cracking, k, nsteps, base);
+    for (j = 0; j < nf; j++) {
+      const double f = 1.0 + 0.25 * (double)j / (double)nf;
+      double *eo = &eps[8 * j + 4 * ((k - 1) & 1)], *en = &eps[8 * j + 4 * (k & 1)];
+      const ldpmp_facet_state *so = &st[2 * j + ((k - 1) & 1)];
+      int c;
+      for (c = 0; c < 4; c++) {
+        en[c] = f * base[c];
+      }
+      if (g_record != NULL) {
+        const double *sd = so->sig_D_eff;
+        const double x = sqrt(sd[0] * sd[0] + sd[1] * sd[1] + sd[2] * sd[2]) / m->sigma_D0;
+        g_record[u] = (x > 0.0) ? sinh(x) / x : 1.0;
+      }
+      u++;
+      if (ldpmp_facet_advance(w, 1e-4, eo, en, 0.01, so, &st[2 * j + (k & 1)], sig, tan,
+                              NULL) != LDPMP_SUCCESS) {
+        fprintf(stderr, "bench_facet: advance failed: %s\n", ldpmp_error_message());
+        k = nsteps;
+        break;
+      }
+    }
+  }
+  t1 = cpu_now();
+  ldpmp_facet_integrator_destroy(&w);
+  free(st);
+  free(eps);
+  return (double)u / (t1 - t0);
 }
 
 /* The baseline: the M exponentials of each update alone, on the arguments
@@ -177,9 +236,9 @@ int main(void) {
   int u, cr;
   printf("# bench_facet: facet updates per second per core (CPU time, one thread)\n");
   printf("# (16 units = the PEEK chain size; the issue asks for 1, 4 and 8)\n");
-  printf("%-8s %-6s %-10s %14s %12s %12s %14s %14s\n", "regime", "units", "integrator",
-         "updates/s", "ns/update", "ns M exps", "cvode st/upd", "explicit/exps");
-  double t_upd[2][4], t_exp[2][4];
+  printf("%-8s %-6s %-10s %7s %14s %12s %12s %14s %14s\n", "regime", "units", "integrator",
+         "facets", "updates/s", "ns/update", "ns M exps", "cvode st/upd", "explicit/exps");
+  double t_upd[2][4], t_exp[2][4], l_upd[2][4], l_exp[2][4];
   static double g_rec[400000];
   for (cr = 0; cr < 2; cr++) {
     for (u = 0; u < 4; u++) {
@@ -197,26 +256,45 @@ int main(void) {
       }
       t_upd[cr][u] = tu;
       t_exp[cr][u] = te;
-      printf("%-8s %-6zu %-10s %14.4g %12.1f %12.1f %14s %14.2f\n",
-             cr ? "cracking" : "visco", units[u], "explicit", 1.0 / tu, 1e9 * tu,
+      printf("%-8s %-6zu %-10s %7d %14.4g %12.1f %12.1f %14s %14.2f\n",
+             cr ? "cracking" : "visco", units[u], "explicit", 1, 1.0 / tu, 1e9 * tu,
+             1e9 * te, "-", tu / te);
+      /* 256 independent facets with the tangent: throughput */
+      (void)lattice_updates_per_second(&m, cr, 256, n_ex / 256, g_rec);
+      tu = te = INFINITY;
+      for (rep = 0; rep < 3; rep++) {
+        te = fmin(te, exps_per_update_time(&m, g_rec, 256 * (n_ex / 256), 0.01));
+        tu = fmin(tu, 1.0 / lattice_updates_per_second(&m, cr, 256, n_ex / 256, NULL));
+      }
+      l_upd[cr][u] = tu;
+      l_exp[cr][u] = te;
+      printf("%-8s %-6zu %-10s %7d %14.4g %12.1f %12.1f %14s %14.2f\n",
+             cr ? "cracking" : "visco", units[u], "explicit", 256, 1.0 / tu, 1e9 * tu,
              1e9 * te, "-", tu / te);
       cv = updates_per_second(&m, LDPMP_INTEGRATOR_CVODE, cr, n_cv, &st, NULL);
-      printf("%-8s %-6zu %-10s %14.4g %12.1f %12s %14.2f %14s\n",
-             cr ? "cracking" : "visco", units[u], "cvode", cv, 1e9 / cv, "-",
+      printf("%-8s %-6zu %-10s %7d %14.4g %12.1f %12s %14.2f %14s\n",
+             cr ? "cracking" : "visco", units[u], "cvode", 1, cv, 1e9 / cv, "-",
              (double)st.steps / (double)n_cv, "-");
     }
   }
-  printf("# ns M exps = CPU time of the M exponentials of one update alone (expm1 on\n"
-         "#   the recorded arguments of the same history, independent calls)\n"
+  printf("# facets 1: one facet, 400000 dependent updates (each waits on the last:\n"
+         "#   latency); facets 256: 256 independent facets x 1562 steps, with the\n"
+         "#   tangent, as the lattice calls it (throughput); different histories\n"
+         "# ns M exps = CPU time of the M exponentials of one update alone (expm1 on\n"
+         "#   the arguments recorded along the same history, independent calls)\n"
          "# explicit/exps = ns/update / ns M exps (best of 3 each); target <= 2\n");
   for (cr = 0; cr < 2; cr++) {
-    const double per_unit = (t_upd[cr][3] - t_upd[cr][0]) / 15.0;
-    printf("%s: marginal cost of a unit (1 -> 16 units) / cost of one exponential"
-           " = %.2f; fixed cost of an update (extrapolated to 0 units) = %.0f ns;"
-           " cost at 1 unit beyond its exponential = %.0f ns\n",
-           cr ? "cracking" : "visco",
-           per_unit / ((t_exp[cr][3] - t_exp[cr][0]) / 15.0),
-           1e9 * (t_upd[cr][0] - per_unit), 1e9 * (t_upd[cr][0] - t_exp[cr][0]));
+    int l;
+    for (l = 0; l < 2; l++) {
+      double (*tu)[4] = l ? l_upd : t_upd, (*te)[4] = l ? l_exp : t_exp;
+      const double per_unit = (tu[cr][3] - tu[cr][0]) / 15.0;
+      printf("%s, %d facet(s): marginal cost of a unit (1 -> 16 units) / one "
+             "exponential = %.2f; fixed cost (extrapolated to 0 units) = %.0f ns; "
+             "cost at 1 unit beyond its exponential = %.0f ns\n",
+             cr ? "cracking" : "visco", l ? 256 : 1,
+             per_unit / ((te[cr][3] - te[cr][0]) / 15.0),
+             1e9 * (tu[cr][0] - per_unit), 1e9 * (tu[cr][0] - te[cr][0]));
+    }
   }
 
   /* accuracy 1e-6 on the nonlinear ramp-and-hold history, 4 Eyring units */
