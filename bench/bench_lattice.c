@@ -154,10 +154,10 @@ int main(int argc, char **argv) {
     edges[ne++] = 1e-3 * atof(argv[i]);
   }
   if (ne == 0) {
-    edges[ne++] = 0.045; /* ~1k particles */
-    edges[ne++] = 0.077; /* ~5k */
+    edges[ne++] = 0.038; /* ~1k particles */
+    edges[ne++] = 0.065; /* ~5k */
     if (getenv("LDPMP_BENCH_LARGE")) {
-      edges[ne++] = 0.122; /* ~20k */
+      edges[ne++] = 0.103; /* ~20k */
     }
   }
   size_t klu_max = getenv("LDPMP_BENCH_KLU_MAX")
@@ -268,20 +268,6 @@ int main(int argc, char **argv) {
            fac[LDPMP_LINEAR_KLU],
            fac[LDPMP_LINEAR_KLU] / fac[LDPMP_LINEAR_CHOLMOD],
            (tf + ta) / fac[LDPMP_LINEAR_CHOLMOD]);
-    if (s == 0) {
-      double itf, itm;
-      long ff, fm, af, am;
-      newton_run(M, &mat, LDPMP_NEWTON_FULL, &itf, &ff, &af);
-      newton_run(M, &mat, LDPMP_NEWTON_MODIFIED, &itm, &fm, &am);
-      printf("# Newton on a 5-step tension ramp to 1.2 x the cracking "
-             "strain: full %.2f iterations/step (%ld factorisations), "
-             "modified %.2f iterations/step (%ld factorisations); symbolic "
-             "analyses per run: %ld and %ld\n",
-             itf, ff, itm, fm, af, am);
-      printf("csv_newton,%zu,full,%.3f,%ld,%ld\ncsv_newton,%zu,modified,%.3f,"
-             "%ld,%ld\n",
-             particles, itf, ff, af, particles, itm, fm, am);
-    }
     free(fixed);
     free(b);
     free(x);
@@ -290,6 +276,33 @@ int main(int argc, char **argv) {
     free(kv);
     ldpmp_lattice_destroy(&L);
     ldpmp_mesh_destroy(&M);
+  }
+  /* Newton full vs modified on a small prism (each iteration refactors in
+     full Newton, so this is kept small) */
+  {
+    ldpmp_mesh *M = mesh_of(0.022);
+    if (M) {
+      size_t particles = 0;
+      for (size_t a = 0; a < M->node_count; a++) {
+        particles += M->node_kind[a] == LDPMP_NODE_PARTICLE;
+      }
+      double itf, itm;
+      long ff, fm, af, am;
+      double t0 = wall();
+      newton_run(M, &mat, LDPMP_NEWTON_FULL, &itf, &ff, &af);
+      double t1 = wall();
+      newton_run(M, &mat, LDPMP_NEWTON_MODIFIED, &itm, &fm, &am);
+      double t2 = wall();
+      printf("# Newton, %zu particles, 5-step tension ramp to 1.2 x the "
+             "cracking strain: full %.2f iterations/step (%ld "
+             "factorisations, %.1f s), modified %.2f iterations/step (%ld "
+             "factorisations, %.1f s); symbolic analyses per run: %ld, %ld\n",
+             particles, itf, ff, t1 - t0, itm, fm, t2 - t1, af, am);
+      printf("csv_newton,%zu,full,%.3f,%ld,%ld,%.2f\ncsv_newton,%zu,modified,"
+             "%.3f,%ld,%ld,%.2f\n",
+             particles, itf, ff, af, t1 - t0, particles, itm, fm, am, t2 - t1);
+      ldpmp_mesh_destroy(&M);
+    }
   }
   printf("# peak resident memory of the whole run: %.1f MiB\n", peak_mib());
   return 0;
