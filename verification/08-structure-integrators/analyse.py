@@ -132,11 +132,13 @@ try:
         cc.Update()
         C = vtk_to_numpy(cc.GetOutput().GetPoints().GetData())
         w = vtk_to_numpy(g.GetCellData().GetArray("crack_opening"))
-        k = w > 0.1 * W_FT
-        sc = ax.scatter(C[k, 0] * 1e3, C[k, 2] * 1e3, c=w[k] * 1e6, s=4, cmap="viridis")
+        k = np.where(w > 0.1 * W_FT)[0]
+        k = k[np.argsort(w[k])]  # widest openings drawn last (on top)
+        sc = ax.scatter(C[k, 0] * 1e3, C[k, 2] * 1e3, c=w[k] * 1e6, s=3 + 12 * w[k] / max(w.max(), 1e-30),
+                        cmap="magma_r")
         fig.colorbar(sc, ax=ax, label="crack opening ($\\mu$m)")
         ax.set_aspect("equal")
-        print("NOTE|%s: %d of %d facets cracked (w > w_ft/10) in %s" % (n, int(k.sum()), len(w),
+        print("NOTE|%s: %d of %d facets cracked (w > w_ft/10) in %s" % (n, len(k), len(w),
                                                                       os.path.basename(files[-1])))
     vplot.save(fig, figdir, prefix, "cracks")
 except Exception as exc:  # a missing figure is reported, not fatal
