@@ -194,7 +194,9 @@ typedef struct {
 
 typedef struct ldpmp_facet_integrator ldpmp_facet_integrator;
 
-/** Create a workspace for material @p m (finalized; must outlive it). */
+/** Create a workspace for material @p m (finalized; must outlive it and
+ *  must not change while the workspace is in use: constants derived from it
+ *  are computed here, once, for the hot path). */
 int ldpmp_facet_integrator_create(const ldpmp_material *m,
                                   ldpmp_integrator_kind kind,
                                   const ldpmp_integrator_options *opt,
