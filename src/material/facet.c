@@ -223,7 +223,16 @@ static inline int explicit_exps(const ldpmp_facet_integrator *w, double dt,
  * *Ehat (Eq. 15) and psiD, the stored deviatoric energy of the new unit
  * stresses and the long-term unit (accumulated here, in the order
  * ldpmp_facet_finish would use, so the units are visited once). */
-static inline void explicit_units(const ldpmp_facet_integrator *w,
+/* GCC's basic-block (SLP) vectorizer packs 2 of the 3 components and
+ * shuffles: measured 12% slower per update at 16 units (and 10% more
+ * instructions) than the scalar loop. GCC cannot inline a function with its
+ * own optimize attribute: one call per update. */
+#if defined(__GNUC__) && !defined(__clang__)
+#define LDPMP_NO_SLP __attribute__((optimize("no-tree-slp-vectorize")))
+#else
+#define LDPMP_NO_SLP
+#endif
+LDPMP_NO_SLP static void explicit_units(const ldpmp_facet_integrator *w,
                                   const double eD_old[3], const double eD_new[3],
                                   double dtg, const double x[], const double em[],
                                   const ldpmp_facet_state *old,
