@@ -116,6 +116,12 @@ ok $? "run.csv identical to the uninterrupted run (all columns except timings)"
 cmp -s "$w/out_a/tens/facets_000010.vtu" "$w/out_b/tens/facets_000010.vtu"
 ok $? "last facets .vtu identical"
 
+# 5b. thread count does not change a bit (facet loop in OpenMP)
+cfg tens "$w/out_c" "$PLATENS" "$TENS" "" > "$w/tensc.cfg"
+"$LDPMP" -q run --threads 1 "$w/tensc.cfg" 2>"$w/err" &&
+  cmp -s "$w/out_a/tens/checkpoint.bin" "$w/out_c/tens/checkpoint.bin"
+ok $? "--threads 1 reproduces the default-threads run bit for bit"
+
 # 6. Newton failure: force control beyond the strength -> exit 1, last state written
 cfg fail "$w/out_f" "$PLATENS" 'segments = ( { duration = 1.0; steps = 4; } );
   channels = ( { platen = "top"; component = "uz"; control = "force"; values = [ 6.0e3 ]; } );' "max_iterations = 8; max_cuts = 2;" > "$w/fail.cfg"
