@@ -725,7 +725,9 @@ int ldpmp_solver_create(ldpmp_lattice *lat, const ldpmp_bc *bc,
   ldpmp_log_info("solver: %zu nodes, %zu facets, %zu unknowns, reduced "
                  "matrix %zu nonzeros, linear solver %s, Newton %s",
                  M->node_count, M->facet_count, s->nred, s->rnnz,
-                 ldpmp_linear_name(s->opt.linear),
+                 s->opt.linear != LDPMP_LINEAR_AUTO ? ldpmp_linear_name(s->opt.linear)
+                 : s->nred < 20000 ? "auto (cholmod while the tangent is SPD, then klu)"
+                                   : "auto (cholmod while the tangent is SPD, then umfpack)",
                  s->opt.newton == LDPMP_NEWTON_FULL       ? "full"
                  : s->opt.newton == LDPMP_NEWTON_MODIFIED ? "modified"
                                                           : "initial");
