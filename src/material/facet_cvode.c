@@ -268,12 +268,16 @@ int ldpmp_facet_cvode_chain(ldpmp_facet_integrator *w, const ldpmp_facet_step *c
     }
   }
   if (flag < 0) {
-    return LDPMP_ERROR(LDPMP_ENUMERIC,
-                       "cvode: %s at t = %g of dt = %g s after %ld steps "
-                       "(deviatoric strain %g %g %g -> %g %g %g)",
-                       CVodeGetReturnFlagName(flag), t, dt, nst, eps_D_old[0],
-                       eps_D_old[1], eps_D_old[2], eps_D_new[0], eps_D_new[1],
-                       eps_D_new[2]);
+    /* the name is malloc'ed by SUNDIALS: free it after formatting */
+    char *name = CVodeGetReturnFlagName(flag);
+    int rc = LDPMP_ERROR(LDPMP_ENUMERIC,
+                         "cvode: %s at t = %g of dt = %g s after %ld steps "
+                         "(deviatoric strain %g %g %g -> %g %g %g)",
+                         name != NULL ? name : "unknown flag", t, dt, nst,
+                         eps_D_old[0], eps_D_old[1], eps_D_old[2], eps_D_new[0],
+                         eps_D_new[1], eps_D_new[2]);
+    free(name);
+    return rc;
   }
   for (mu = 0; mu < m->chain_count; mu++) {
     for (i = 0; i < 3; i++) {
