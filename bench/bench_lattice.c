@@ -93,7 +93,7 @@ static int newton_run(const ldpmp_mesh *M, const ldpmp_material *mat,
   ldpmp_loading ld;
   memset(&ld, 0, sizeof ld);
   ld.segment_count = 1;
-  ld.segment[0] = (ldpmp_segment){1.0, 5, 1.0};
+  ld.segment[0] = (ldpmp_segment){1.0, 12, 1.0};
   ld.channel_count = 1;
   /* into the nonlinear range: 1.2 x the elastic strain at f_t */
   ld.channel_value[0][0] = 1.2 * mat->f_t / mat->E * M->specimen.size[2];
@@ -120,7 +120,7 @@ static int newton_run(const ldpmp_mesh *M, const ldpmp_material *mat,
     rc = ldpmp_solver_create(L, bc, &ld, &so, &S);
   }
   long its = 0, steps = 0;
-  for (int k = 0; k < 5 && !rc; k++) {
+  for (int k = 0; k < 12 && !rc; k++) {
     ldpmp_step_info info;
     rc = ldpmp_solver_step(S, &info);
     if (!rc) {
@@ -293,7 +293,7 @@ int main(int argc, char **argv) {
       double t1 = wall();
       newton_run(M, &mat, LDPMP_NEWTON_MODIFIED, &itm, &fm, &am);
       double t2 = wall();
-      printf("# Newton, %zu particles, 5-step tension ramp to 1.2 x the "
+      printf("# Newton, %zu particles, 12-step tension ramp to 1.2 x the "
              "cracking strain: full %.2f iterations/step (%ld "
              "factorisations, %.1f s), modified %.2f iterations/step (%ld "
              "factorisations, %.1f s); symbolic analyses per run: %ld, %ld\n",
