@@ -116,6 +116,12 @@ ok $? "run.csv identical to the uninterrupted run (all columns except timings)"
 cmp -s "$w/out_a/tens/facets_000010.vtu" "$w/out_b/tens/facets_000010.vtu"
 ok $? "last facets .vtu identical"
 
+# 5a. a checkpoint of another mesostructure is refused (exit 2)
+sed 's/seed = 5;/seed = 6;/' "$w/tensb.cfg" > "$w/tensd.cfg"
+"$LDPMP" -q run --restart "$w/tensd.cfg" >/dev/null 2>"$w/err"; rc=$?
+[ $rc -eq 2 ] && grep -q "checkpoint" "$w/err"
+ok $? "--restart with another seed: checkpoint refused, exit 2 ($(head -c 160 "$w/err"))"
+
 # 5b. thread count does not change a bit (facet loop in OpenMP)
 cfg tens "$w/out_c" "$PLATENS" "$TENS" "" > "$w/tensc.cfg"
 "$LDPMP" -q run --threads 1 "$w/tensc.cfg" 2>"$w/err" &&
