@@ -37,7 +37,7 @@ for line in open(os.path.join(out, "runs.txt")):
     Fp = max(F)
     runs.append(dict(name=name, L=L, rc=int(rc), secs=int(secs), u=u, F=F, D=D, Fp=Fp,
                      GF=D[-1] / (L * L), frac=F[-1] / Fp, eb=eb, its=its, steps=len(rows)))
-    print("NOTE|%s: L = %.0f mm, peak %.1f N (nominal %.2f MPa), last force %.1f%% of the peak, "
+    print("NOTE|%s: L = %.1f mm, peak %.1f N (nominal %.2f MPa), last force %.1f%% of the peak, "
           "dissipated %.4g J = %.0f J/m^2 per ligament area (%.2f G_ft), %d steps, %d Newton "
           "iterations, %d s, exit %s"
           % (name, L * 1e3, Fp, Fp / (L * L) / 1e6, 100 * F[-1] / Fp, D[-1], D[-1] / (L * L),
@@ -70,9 +70,9 @@ if len(sep) >= 2:
 fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4.5))
 for r in runs:
     a1.plot([x * 1e3 for x in r["u"]], [f / (r["L"] ** 2) / 1e6 for f in r["F"]], "-",
-            label="L = %.0f mm%s" % (r["L"] * 1e3, "" if r["rc"] == 0 else " (run stopped)"))
+            label="L = %.1f mm%s" % (r["L"] * 1e3, "" if r["rc"] == 0 else " (run stopped)"))
     a2.plot([x * 1e3 for x in r["u"]], [d / (r["L"] ** 2) for d in r["D"]], "-",
-            label="L = %.0f mm" % (r["L"] * 1e3))
+            label="L = %.1f mm" % (r["L"] * 1e3))
 a1.set_xlabel("platen displacement (mm)")
 a1.set_ylabel("nominal stress F / L^2 (MPa)")
 a1.set_title("uniaxial tension, geometrically similar cubes")
