@@ -50,6 +50,7 @@ verify-quick: ldpmp $(verify_drivers)
 
 TESTS += tests/test_verify_cli.sh
 EXTRA_DIST += tests/test_verify_cli.sh verification/run.sh verification/README.md \
+	verification/findings.md \
 	verification/common/vplot.py \
 	verification/01-linear-chain/meta verification/01-linear-chain/README.md \
 	verification/01-linear-chain/plot.py \

@@ -175,6 +175,10 @@ mode=full
   while IFS="$(printf '\t')" read -r s v np nc sec; do
     echo "| [$s](#$s) $(meta "$s" title) | **$v** | $np / $nc | $sec |"
   done < "$results"
+  if [ -f "$here/findings.md" ]; then
+    echo
+    cat "$here/findings.md"
+  fi
   while IFS="$(printf '\t')" read -r s v np nc sec; do
     echo
     echo "<a id=\"$s\"></a>"

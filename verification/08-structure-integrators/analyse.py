@@ -117,7 +117,8 @@ try:
     fig, axs = plt.subplots(1, 2, figsize=(10, 4.5))
     for ax, n in zip(axs, ("tension_explicit", "tension_cvode")):
         files = sorted(glob.glob(os.path.join(out, "runs", n, "facets_*.vtu")))
-        ax.set_title("%s: facets with w > w_ft/10" % n, fontsize=9)
+        ax.set_title("%s: facets with w > w_ft/10\n(last VTK file written, %s)" % (
+            n, os.path.basename(files[-1]) if files else "none"), fontsize=9)
         ax.set_xlabel("x (mm)")
         ax.set_ylabel("z (mm)")
         if not files:

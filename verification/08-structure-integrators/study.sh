@@ -24,6 +24,6 @@ one() { # one NAME TEMPLATE INTEGRATOR N1 N GROWTH TIMEOUT
 one creep_explicit creep explicit 4 20 1.2 200
 one creep_cvode creep cvode 4 20 1.2 300
 one creep_reference creep explicit 16 80 1.04663513939 300
-one tension_explicit tension explicit 0 0 1 300
+one tension_explicit tension explicit 0 0 1 450
 one tension_cvode tension cvode 0 0 1 300
 "$PYTHON_VTK" "$STUDY_SRC/analyse.py" "$STUDY_OUT" "$STUDY_FIGDIR" "$STUDY"
