@@ -1,5 +1,6 @@
 /* ldpmp CLI: schema and reading of the `ldpmp run` groups boundary, loading,
  * solver, output (SI units). */
+#define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>

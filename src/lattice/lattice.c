@@ -13,9 +13,11 @@
  * Each element stores one dense volumetric row bv (6 * stencil DOFs); each
  * facet its 3x12 map B and the local positions of its nodes i, j.
  */
+#define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -74,7 +76,9 @@ static double now_seconds(void) {
 #ifdef _OPENMP
   return omp_get_wtime();
 #else
-  return (double)clock() / CLOCKS_PER_SEC;
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 #endif
 }
 
