@@ -1,7 +1,7 @@
 #!/bin/sh
 # ldpmp verification runner.
 #
-#   run.sh [--quick] [--list] [NAME...]
+#   run.sh [--quick] [--list] [--report-only] [NAME...]
 #
 # Runs each study folder verification/NN-name/ (all of them, the quick subset
 # with --quick, or the NAMEs given: "01", "01-linear-chain" or "linear-chain"),
@@ -27,6 +27,9 @@
 # run, $VERIFY_OUTDIR/report for --quick or a selection, so a partial run
 # never overwrites the committed report).
 #
+# --report-only rewrites the report from the results of the last run (in
+# VERIFY_OUTDIR) without running anything, e.g. after editing a README.
+#
 # Exit status: 0 all studies passed, 1 some failed, 2 bad usage or unknown
 # study name.
 set -u
@@ -34,11 +37,13 @@ here=$(cd "$(dirname "$0")" && pwd)
 top=$(cd "$here/.." && pwd)
 quick=0
 list=0
+report_only=0
 names=""
 for a in "$@"; do
   case "$a" in
     --quick) quick=1 ;;
     --list) list=1 ;;
+    --report-only) report_only=1 ;;
     -h|--help) sed -n '2,/^set -u/p' "$0" | sed '$d' | sed 's/^# \{0,1\}//'; exit 0 ;;
     -*) echo "run.sh: unknown option '$a'" >&2; exit 2 ;;
     *) names="$names $a" ;;
@@ -98,10 +103,16 @@ fi
 export LDPMP PYTHON_VTK VERIFY_BINDIR VERIFY_OUTDIR VERIFY_REPORTDIR
 mkdir -p "$VERIFY_OUTDIR" "$VERIFY_REPORTDIR" || exit 1
 results=$VERIFY_OUTDIR/results.txt
-: > "$results"
-
 npass=0
 nfail=0
+if [ $report_only -eq 1 ]; then
+  [ -f "$results" ] || { echo "run.sh: no results in $VERIFY_OUTDIR to report" >&2; exit 2; }
+  npass=$(grep -c "$(printf '\t')PASS$(printf '\t')" "$results")
+  nfail=$(grep -c "$(printf '\t')FAIL$(printf '\t')" "$results")
+  selected=""
+else
+  : > "$results"
+fi
 for s in $selected; do
   src=$here/$s
   out=$VERIFY_OUTDIR/$s
@@ -159,6 +170,7 @@ rev=$(git -C "$top" rev-parse --short HEAD 2>/dev/null || echo unknown)
 mode=full
 [ $quick -eq 1 ] && mode=quick
 [ -n "$names" ] && mode="selection:$names"
+[ $report_only -eq 1 ] && mode="$mode (report rewritten from the last run)"
 {
   echo "# ldpmp verification report"
   echo
