@@ -75,6 +75,12 @@ include $(srcdir)/src/geometry/local.mk
 include $(srcdir)/src/lattice/local.mk
 include $(srcdir)/verification/local.mk
 
+## Directories tests leave behind (files go in CLEANFILES).
+clean-local: clean-test-dirs
+clean-test-dirs:
+	-rm -rf test_geometry_vtk.out
+.PHONY: clean-test-dirs
+
 ## ---------------------------------------------------------------- benchmarks
 EXTRA_PROGRAMS = $(bench_programs)
 CLEANFILES += $(bench_programs)
