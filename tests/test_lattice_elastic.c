@@ -21,25 +21,11 @@
 #include "ldpmp/geometry.h"
 #include "ldpmp/lattice.h"
 #include "ldpmp/solver.h"
+#include "mesh_util.h"
 #include "tap.h"
 
 static ldpmp_mesh *make_mesh(double size, unsigned seed) {
-  ldpmp_specimen sp;
-  memset(&sp, 0, sizeof sp);
-  sp.shape = LDPMP_SPECIMEN_BOX;
-  sp.size[0] = sp.size[1] = sp.size[2] = size;
-  ldpmp_particles_options po;
-  ldpmp_particles_options_defaults(&po);
-  po.d_min = 2.0e-3;
-  po.d_max = 3.5e-3;
-  po.volume_fraction = 0.25;
-  po.allow_shortfall = 1;
-  po.seed = seed;
-  ldpmp_mesh *m = NULL;
-  if (ldpmp_geometry_generate(&sp, &po, &m, NULL)) {
-    printf("# geometry: %s\n", ldpmp_error_message());
-  }
-  return m;
+  return test_box_mesh(size, size, size, 3.5e-3, seed);
 }
 
 /* uniaxial stress test; returns 0 and E, nu */
