@@ -293,12 +293,116 @@ static void test_friction(void) {
   }
 }
 
+
+/* Crack closure: a damaged facet pushed through sigma_N,eff = 0 with eps_V
+ * held. Every stress component must be continuous there (a jump in sigma_V
+ * or sigma_ND is a force jump in the lattice), sigma_N = sigma_V +
+ * sigma_ND must be the undamaged effective value in compression, the
+ * components must follow the contact potential d <sigma_N,eff>_-^2 /
+ * (2 (E_V + E_D)), the tangent must match differences, and a closing and
+ * reopening cycle must never give energy back. */
+static void advance_from(drv *d, const double e[4], double sig[4],
+                         double tan[16], ldpmp_facet_state *ns) {
+  ldpmp_facet_advance(d->w, d->length, d->eps, e, 1.0, &d->s, ns, sig, tan,
+                      &d->st);
+}
+
+static void test_crack_closure(void) {
+  ldpmp_material m;
+  drv d;
+  ldpmp_facet_state ns;
+  const double l = 2e-5;
+  double e[4], sp[4], sm[4], T[16], epk, eV, eNs, h, jump = 0.0, dmg;
+  double diss_min = INFINITY, diss_drop = 0.0, prev;
+  int i, a, n = 200;
+  base_material(&m);
+  ldpmp_material_finalize(&m, NULL);
+  epk = m.f_t / m.E_V;
+  drv_init(&d, &m, LDPMP_INTEGRATOR_EXPLICIT, 0, 0, l);
+  for (i = 1; i <= n; i++) { /* hydrostatic opening past the peak */
+    set_eps(e, 1.5 * epk * i / n, 1.5 * epk * i / n, 0, 0);
+    drv_strain(&d, e, 1.0);
+  }
+  dmg = d.s.damage;
+  eV = d.eps[0];
+  /* sigma_N,eff = E_V eV + E_D (eN - eV) = 0 at eN* */
+  eNs = eV * (1.0 - m.E_V / m.E_D);
+  /* step to just above the switch, then probe both sides */
+  set_eps(e, eV, eNs + 1e-6, 0, 0);
+  drv_strain(&d, e, 1.0);
+  h = 1e-12;
+  set_eps(e, eV, eNs + h, 0, 0);
+  advance_from(&d, e, sp, NULL, &ns);
+  set_eps(e, eV, eNs - h, 0, 0);
+  advance_from(&d, e, sm, NULL, &ns);
+  for (a = 0; a < 4; a++) {
+    jump = fmax(jump, fabs(sp[a] - sm[a]));
+  }
+  /* a continuous law moves by at most (E_V + E_D) 2h here */
+  tap_ok(dmg > 0.1 && jump <= 4.0 * (m.E_V + m.E_D) * h,
+         "crack closure: every stress component continuous at sigma_N,eff = 0 "
+         "(d = %.3f, largest change %.3g Pa over 2e-12 of strain)",
+         dmg, jump);
+  {
+    /* well into compression, eps_V held */
+    const double eN = eNs - 0.5 * epk;
+    const double sV = m.E_V * eV, sD = m.E_D * (eN - eV), sN = sV + sD;
+    const double kv = m.E_V / (m.E_V + m.E_D), kd = m.E_D / (m.E_V + m.E_D);
+    const double dd = d.s.damage;
+    double worst = 0.0, scale = 0.0;
+    set_eps(e, eV, eN, 0, 0);
+    advance_from(&d, e, sp, T, &ns);
+    tap_close(sp[0] + sp[1], sN, 1e-12, 0,
+              "crack closure: sigma_N = sigma_V + sigma_ND undamaged in "
+              "compression (%.6g Pa)", sp[0] + sp[1]);
+    tap_ok(fabs(sp[0] - ((1 - dd) * sV + dd * kv * sN)) <= 1e-12 * fabs(sV) &&
+               fabs(sp[1] - ((1 - dd) * sD + dd * kd * sN)) <= 1e-12 * fabs(sV),
+           "crack closure: sigma_V, sigma_ND = (1-d) sigma_eff + d sigma_N,eff "
+           "(E_V, E_D)/(E_V + E_D) (%.6g, %.6g Pa)", sp[0], sp[1]);
+    for (a = 0; a < 4; a++) {
+      double ep[4], em4[4], s1[4], s2[4];
+      const double hh = 1e-9 * epk;
+      ldpmp_facet_state t1;
+      memcpy(ep, e, sizeof ep);
+      memcpy(em4, e, sizeof em4);
+      ep[a] += hh;
+      em4[a] -= hh;
+      advance_from(&d, ep, s1, NULL, &t1);
+      advance_from(&d, em4, s2, NULL, &t1);
+      for (i = 0; i < 4; i++) {
+        double fd = (s1[i] - s2[i]) / (2 * hh);
+        worst = fmax(worst, fabs(T[4 * i + a] - fd));
+        scale = fmax(scale, fabs(fd));
+      }
+    }
+    tap_ok(worst <= 1e-6 * scale,
+           "crack closure: tangent in compression matches central differences "
+           "(max dev %.3g of %.3g Pa)", worst, scale);
+  }
+  /* close, compress, reopen, repeatedly: dissipation never decreases */
+  prev = ldpmp_facet_dissipated(&d.s);
+  for (i = 0; i < 3 * n; i++) {
+    const double ph = 2.0 * M_PI * i / n;
+    const double eN = eNs + 1.5 * epk * sin(ph);
+    set_eps(e, eV * (1.0 + 0.3 * sin(0.5 * ph)), eN, 0.1 * epk * cos(ph), 0);
+    drv_strain(&d, e, 1.0);
+    diss_min = fmin(diss_min, ldpmp_facet_dissipated(&d.s));
+    diss_drop = fmax(diss_drop, prev - ldpmp_facet_dissipated(&d.s));
+    prev = ldpmp_facet_dissipated(&d.s);
+  }
+  tap_ok(diss_min >= 0.0 && diss_drop <= 1e-9 * prev,
+         "crack closure: closing/reopening cycles never return dissipated "
+         "energy (largest drop %.3g of %.3g J/m^3)", diss_drop, prev);
+  drv_free(&d);
+}
+
 int main(void) {
-  tap_plan(6 + 9 + 5 + 5 + 2);
+  tap_plan(6 + 9 + 5 + 5 + 2 + 5);
   test_strength();
   test_fracture();
   test_softening_branch_and_unloading();
   test_compaction();
   test_friction();
+  test_crack_closure();
   return tap_done();
 }

@@ -610,7 +610,7 @@ static LDPMP_ALWAYS_INLINE int finish_impl(
   const int vd = w->vd;
   const double alpha = m->alpha;
   double sD[3], eV, eV_old, eNeq, eT, K, sV, slope = 0.0;
-  double d = old->damage, fac_all = 1.0, fac_T = 1.0;
+  double d = old->damage, fac_all = 1.0, fac_T = 1.0, contact = 0.0;
   int tension = 1, on_compaction = 0, i;
   double psi, psiV, psiD[3];
 
@@ -704,18 +704,26 @@ static LDPMP_ALWAYS_INLINE int finish_impl(
     fac_all = 1.0 - d;
     fac_T = 1.0 - d;
   } else {
-    fac_all = 1.0;
+    fac_all = 1.0 - d;
     fac_T = 1.0 - d;
+    /* crack closure, continuous at sigma_N,eff = 0: the damaged
+     * effective stresses plus the contact stress of the potential
+     * d <sigma_N,eff>_-^2 / (2 (E_V + E_D)), whose gradient in
+     * (eps_V, eps_ND) is d sigma_N,eff (E_V, E_D) / (E_V + E_D); sigma_N =
+     * sigma_V + sigma_ND is then undamaged in compression, and each
+     * component is continuous through the switch (docs/formulation.md,
+     * "Crack closure") */
+    contact = d * (sV + sD[0]);
   }
 
   /* stresses: secant damage on the effective stresses */
-  sigma[0] = fac_all * sV;
-  sigma[1] = fac_all * sD[0];
+  sigma[0] = fac_all * sV + contact * w->closure_V;
+  sigma[1] = fac_all * sD[0] + contact * w->closure_D;
   sigma[2] = fac_T * sD[1];
   sigma[3] = fac_T * sD[2];
   /* crack strains, Eq. 29: eps - sigma/E - eps_creep */
-  s->eps_crack[0] = (1.0 - fac_all) * sV * w->inv_E_V;
-  s->eps_crack[1] = (1.0 - fac_all) * sD[0] * w->inv_E_D;
+  s->eps_crack[0] = (sV - sigma[0]) * w->inv_E_V;
+  s->eps_crack[1] = (sD[0] - sigma[1]) * w->inv_E_D;
   s->eps_crack[2] = (1.0 - fac_T) * sD[1] * w->inv_E_D;
   s->eps_crack[3] = (1.0 - fac_T) * sD[2] * w->inv_E_D;
   /* a division, not * inv_E_D: an elastic chain (sD = E_D eD) must give a
@@ -755,6 +763,9 @@ static LDPMP_ALWAYS_INLINE int finish_impl(
       }
     }
     psi = fac_all * (psiV + psiD[0]) + fac_T * (psiD[1] + psiD[2]);
+    if (contact != 0.0) {
+      psi += 0.5 * contact * (sV + sD[0]) * w->inv_E_VD;
+    }
     s->dissipated = s->work - psi;
   }
 
@@ -763,28 +774,42 @@ static LDPMP_ALWAYS_INLINE int finish_impl(
     s->sigma[i] = sigma[i];
   }
   if (tangent != NULL) {
-    /* consistent viscoelastic / compaction part, secant damage factor
-     * (rows V, ND: fac_all; rows M, L: fac_T) */
-    /* the nonzero entries of C times their row factor; f * 0 = +0 */
-    const double fa = fac_all, ft = fac_T;
+    /* consistent viscoelastic / compaction part of the effective stresses
+     * (rows V, ND, M, L), then the secant damage factors (rows V, ND:
+     * fac_all; rows M, L: fac_T) and, in compression, the contact rows */
+    double r[16];
     for (i = 0; i < 16; i++) {
-      tangent[i] = 0.0;
+      r[i] = 0.0;
     }
     if (vd) {
-      tangent[0 * 4 + 0] = fa * K;
-      tangent[1 * 4 + 1] = fa * Ehat;
-      tangent[1 * 4 + 0] = fa * -Ehat;
+      r[0 * 4 + 0] = K;
+      r[1 * 4 + 1] = Ehat;
+      r[1 * 4 + 0] = -Ehat;
     } else {
-      tangent[0 * 4 + 1] = fa * K;
+      r[0 * 4 + 1] = K;
     }
-    tangent[2 * 4 + 2] = ft * Ehat;
-    tangent[3 * 4 + 3] = ft * Ehat;
+    r[2 * 4 + 2] = Ehat;
+    r[3 * 4 + 3] = Ehat;
     if (on_compaction) {
       if (vd) {
-        tangent[0 * 4 + 0] = fa * (slope * (1.0 - alpha) + Ehat);
-        tangent[0 * 4 + 1] = fa * (slope * alpha - Ehat);
+        r[0 * 4 + 0] = slope * (1.0 - alpha) + Ehat;
+        r[0 * 4 + 1] = slope * alpha - Ehat;
       } else {
-        tangent[0 * 4 + 1] = fa * slope;
+        r[0 * 4 + 1] = slope;
+      }
+    }
+    /* the nonzero entries times their row factor; f * 0 = +0 */
+    for (i = 0; i < 4; i++) {
+      tangent[i] = fac_all * r[i];
+      tangent[4 + i] = fac_all * r[4 + i];
+      tangent[8 + i] = fac_T * r[8 + i];
+      tangent[12 + i] = fac_T * r[12 + i];
+    }
+    if (contact != 0.0) {
+      for (i = 0; i < 4; i++) {
+        const double dn = d * (r[i] + r[4 + i]); /* d sigma_N,eff */
+        tangent[i] += w->closure_V * dn;
+        tangent[4 + i] += w->closure_D * dn;
       }
     }
   }
@@ -840,6 +865,15 @@ int ldpmp_facet_integrator_create(const ldpmp_material *m,
   w->inv_sigma_D0 = w->eyring ? 1.0 / m->sigma_D0 : 0.0;
   w->inv_E_V = 1.0 / m->E_V;
   w->inv_E_D = 1.0 / m->E_D;
+  if (w->vd) {
+    w->closure_V = m->E_V / (m->E_V + m->E_D);
+    w->closure_D = m->E_D / (m->E_V + m->E_D);
+    w->inv_E_VD = 1.0 / (m->E_V + m->E_D);
+  } else { /* the volumetric slot carries the whole sigma_N */
+    w->closure_V = 1.0;
+    w->closure_D = 0.0;
+    w->inv_E_VD = w->inv_E_V;
+  }
   w->sqrt_alpha = sqrt(m->alpha);
   if (m->fracture) {
     /* the constants of ldpmp_material_strength_t0, same expressions */

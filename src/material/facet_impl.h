@@ -26,6 +26,9 @@ struct ldpmp_facet_integrator {
   double inv_sigma_D0;  /* 1/sigma_D0, 1/Pa */
   double inv_E_V;       /* 1/E_V, 1/Pa */
   double inv_E_D;       /* 1/E_D, 1/Pa */
+  /* crack closure: shares of the contact stress on sigma_V and sigma_ND
+   * and 1/(E_V + E_D) of its potential (classical split: 1, 0, 1/E_N) */
+  double closure_V, closure_D, inv_E_VD;
   double sqrt_alpha;    /* sqrt(E_D/E_V) */
   /* rationalised Eq. 30 as a function of (cos omega, sin omega) */
   double st_num;        /* f_t (xi2^2 - 2 xi3), Pa^3 */
