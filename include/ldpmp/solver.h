@@ -168,7 +168,9 @@ typedef enum {
 typedef struct {
   ldpmp_linear_kind linear;
   ldpmp_newton_kind newton;
-  double rtol_force;   /**< residual tolerance relative to the force scale */
+  double rtol_force;   /**< residual tolerance relative to the force scale
+                            (the larger of the current one and the largest
+                            of the converged steps so far) */
   double atol_force;   /**< absolute residual floor (N); <= 0: automatic
                             (1e-10 E l_mean^2) */
   int max_iterations;  /**< per (sub)step */

@@ -4,10 +4,10 @@
  *        lattice state in one binary file (native endianness, same build),
  *        written to a temporary name and renamed (atomic).
  *
- * Layout: magic "LDPMPCK1", uint64 sizes (DOFs, extended DOFs, facets,
+ * Layout: magic "LDPMPCK2", uint64 sizes (DOFs, extended DOFs, facets,
  * sizeof(ldpmp_facet_state), lattice state bytes), a geometry fingerprint
  * (sum of node coordinates), step, time, external work, regularisation,
- * active linear solver, then v, g, u and the lattice state.
+ * largest force scale, active linear solver, then v, g, u and the lattice state.
  */
 #define _POSIX_C_SOURCE 200809L
 #include <stdint.h>
@@ -18,7 +18,7 @@
 
 #include "solver/solver_impl.h"
 
-static const char magic[8] = {'L', 'D', 'P', 'M', 'P', 'C', 'K', '1'};
+static const char magic[8] = {'L', 'D', 'P', 'M', 'P', 'C', 'K', '2'};
 
 static double fingerprint(const ldpmp_solver *s) {
   const ldpmp_mesh *M = ldpmp_lattice_mesh(s->lat);
@@ -57,6 +57,7 @@ int ldpmp_checkpoint_write(const ldpmp_solver *s, const char *path) {
            fwrite(&s->time, sizeof s->time, 1, f) == 1 &&
            fwrite(&s->external_work, sizeof(double), 1, f) == 1 &&
            fwrite(&s->regularisation, sizeof(double), 1, f) == 1 &&
+           fwrite(&s->force_scale_max, sizeof(double), 1, f) == 1 &&
            fwrite(&active, sizeof active, 1, f) == 1 &&
            fwrite(s->v, sizeof(double), s->next, f) == s->next &&
            fwrite(s->g, sizeof(double), s->next, f) == s->next &&
@@ -80,7 +81,7 @@ int ldpmp_checkpoint_read(ldpmp_solver *s, const char *path) {
   }
   char mg[8];
   uint64_t hdr[5];
-  double fp, t, w, reg;
+  double fp, t, w, reg, fsm;
   int64_t step;
   int32_t active;
   size_t sb = ldpmp_lattice_state_bytes(s->lat);
@@ -116,6 +117,7 @@ int ldpmp_checkpoint_read(ldpmp_solver *s, const char *path) {
   }
   if (fread(&step, sizeof step, 1, f) != 1 || fread(&t, sizeof t, 1, f) != 1 ||
       fread(&w, sizeof w, 1, f) != 1 || fread(&reg, sizeof reg, 1, f) != 1 ||
+      fread(&fsm, sizeof fsm, 1, f) != 1 ||
       fread(&active, sizeof active, 1, f) != 1 ||
       fread(s->v, sizeof(double), s->next, f) != s->next ||
       fread(s->g, sizeof(double), s->next, f) != s->next ||
@@ -136,6 +138,7 @@ int ldpmp_checkpoint_read(ldpmp_solver *s, const char *path) {
   s->time = t;
   s->external_work = w;
   s->regularisation = reg;
+  s->force_scale_max = fsm;
   s->have_factor = 0;
   ldpmp_linsolve_set_active(s->ls, (ldpmp_linear_kind)active);
 done:

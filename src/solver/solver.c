@@ -916,7 +916,8 @@ static int solve_interval_(ldpmp_solver *s, double t0, double t1,
       ldpmp_log_debug("t = %g s: switching to the secant tangent after %d "
                       "iterations", t1, it);
     }
-    double tol = s->opt.rtol_force * fs + s->force_floor;
+    double tol = s->opt.rtol_force * fmax(fs, s->force_scale_max) +
+                 s->force_floor;
     if (it > 0 && rn <= tol) {
       /* residual criterion only: an increment norm is useless once
          fragments are loose (their increments are arbitrary and carry no
@@ -925,10 +926,14 @@ static int solve_interval_(ldpmp_solver *s, double t0, double t1,
                       "|du.R| = %.3e of %.3e", t1, it, rn, energy, energy0);
       *res_out = rn;
       *iterations += it;
+      s->force_scale_trial = fs;
       return LDPMP_SUCCESS;
     }
-    if (it == 0 && rn <= 1e-3 * (s->opt.rtol_force * fs + s->force_floor)) {
+    if (it == 0 && rn <= 1e-3 * (s->opt.rtol_force *
+                                     fmax(fs, s->force_scale_max) +
+                                 s->force_floor)) {
       *res_out = rn;
+      s->force_scale_trial = fs;
       return LDPMP_SUCCESS;
     }
     /* factor if this iteration's tangent is wanted */
@@ -995,7 +1000,8 @@ static int solve_interval_(ldpmp_solver *s, double t0, double t1,
                      "Newton did not converge in %d iterations on t = %g .. "
                      "%g s (|R| = %.3e N, tolerance %.3e N)",
                      s->opt.max_iterations, t0, t1, rn,
-                     s->opt.rtol_force * fs + s->force_floor);
+                     s->opt.rtol_force * fmax(fs, s->force_scale_max) +
+                         s->force_floor);
 }
 
 static void accept(ldpmp_solver *s, double t1) {
@@ -1009,6 +1015,7 @@ static void accept(ldpmp_solver *s, double t1) {
     dw += 0.5 * (s->g[e] + s->g_trial[e]) * (s->v_trial[e] - s->v[e]);
   }
   s->external_work += dw;
+  s->force_scale_max = fmax(s->force_scale_max, s->force_scale_trial);
   memcpy(s->v, s->v_trial, s->next * sizeof(double));
   memcpy(s->g, s->g_trial, s->next * sizeof(double));
   ldpmp_lattice_commit(s->lat, s->u);

@@ -45,6 +45,10 @@ struct ldpmp_solver {
   double *sc_coef;
   int *rdiag; /* position of each diagonal entry */
   double regularisation;
+  /* largest force scale of a converged step: the residual tolerance is
+   * relative to it, so that it does not shrink to nothing as a specimen
+   * separates (or a load relaxes) */
+  double force_scale_max, force_scale_trial;
   ldpmp_linsolve *ls;
   int have_factor;
   /* vectors */
