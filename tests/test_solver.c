@@ -7,8 +7,9 @@
  *     sigma_ND(t)/eps0 from ldpmp_facet_advance;
  *  2. creep under a constant platen force: the displacement grows and the
  *     force is held exactly;
- *  3. uniaxial tension to complete separation: dissipated energy / ligament
- *     area within 10 % of G_ft;
+ *  3. uniaxial tension of a notched prism to complete separation: the force
+ *     falls to zero, one crack surface forms, energy balances; dissipated
+ *     energy / ligament area against G_ft (a TAP TODO, see below);
  *  4. modified and initial-tangent Newton converge to the full-Newton
  *     solution;
  *  5. KLU, CHOLMOD and UMFPACK runs agree. */
@@ -110,7 +111,7 @@ static void visco_material(ldpmp_material *m) {
 }
 
 int main(void) {
-  tap_plan(12);
+  tap_plan(13);
   ldpmp_mesh *M = make_mesh(0.010, 5);
   if (!tap_ok(M != NULL, "mesh")) {
     return tap_done();
@@ -344,20 +345,43 @@ int main(void) {
     printf("# peak %.1f N (%.2f MPa), final %.2f N, W_ext %.4g J, dissipated "
            "%.4g J, G_ft A = %.4g J\n", Fmax, Fmax / A * 1e-6, F,
            info.external_work, info.dissipated, mat.G_ft * A);
-    /* KNOWN FAILURE (TAP TODO): Newton stalls in the softening branch of
-       this small notched prism before separation, and the damage spreads
-       over more than one facet layer, so the dissipation per ligament area
-       is above G_ft; recorded, not hidden */
-    int todo_ok = tap_ok(rc == 0 && F < 0.01 * Fmax,
+    tap_ok(rc == 0 && F < 0.01 * Fmax,
            "tension to complete separation (final force %.3g N = %.2g of the "
-           "peak) # TODO Newton stalls post-peak on this prism", F, F / Fmax);
-    if (!todo_ok) {
-      tap_failed_--; /* TAP TODO: an expected failure, not a test failure */
+           "peak %.1f N)", F, F / Fmax, Fmax);
+    /* one crack surface across the ligament: the broken facets (d > 0.95)
+       projected on the cross-section cover the ligament once (diffuse
+       damage, as with eps_V including crack opening, covers it 1.6 times) */
+    {
+      const ldpmp_facet_state *st = ldpmp_lattice_states(r.lat);
+      double proj = 0.0, area = 0.0, dfac = 0.0;
+      for (size_t k = 0; k < MN->facet_count; k++) {
+        if (ldpmp_facet_damage(&mat, &st[k]) > 0.95) {
+          proj += MN->facet_proj_area[k] * fabs(MN->facet_n[3 * k]);
+          area += MN->facet_proj_area[k];
+          dfac += MN->facet_proj_area[k] * MN->facet_length[k] *
+                  ldpmp_facet_dissipated(&st[k]);
+        }
+      }
+      tap_ok(fabs(proj / A - 1.0) <= 0.10,
+             "the crack is one surface: broken facets projected on the "
+             "cross-section cover %.3f of the ligament (within 10%%)",
+             proj / A);
+      printf("# broken facets: sum Gamma = %.3f A, they dissipate %.1f J/m^2 "
+             "of facet area; other facets and crack exclusion %.4g J of %.4g J\n",
+             area / A, area > 0 ? dfac / area : 0.0,
+             info.dissipated - dfac, info.dissipated);
     }
-    todo_ok = tap_ok(fabs(info.dissipated / A / mat.G_ft - 1.0) <= 0.10,
+    /* KNOWN FAILURE (TAP TODO), a property of the model rather than of the
+       solver: the dissipation of a random lattice per ligament area is not
+       the facet G_ft. The facets of the tortuous crack cover 1.38 A and,
+       opening in mixed mode, dissipate about 0.7 G_ft per facet area; the
+       volumetric energy released by crack exclusion adds a quarter; with
+       the step refined the total converges to about 1.23 G_ft A (measured,
+       docs/formulation.md "Fracture energy") */
+    int todo_ok = tap_ok(fabs(info.dissipated / A / mat.G_ft - 1.0) <= 0.10,
            "dissipated energy / ligament area = %.1f J/m^2 vs G_ft = %.0f "
-           "(within 10%%) # TODO distributed damage, see docs/formulation.md",
-           info.dissipated / A, mat.G_ft);
+           "(within 10%%) # TODO the lattice's G_F is not the facet G_ft, "
+           "see docs/formulation.md", info.dissipated / A, mat.G_ft);
     if (!todo_ok) {
       tap_failed_--;
     }

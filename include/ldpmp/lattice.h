@@ -69,6 +69,15 @@ typedef struct {
    *  advances per such facet; non-symmetric; restores fast Newton
    *  convergence past the peak). Default 1. */
   int numerical_tangent;
+  /** nonzero (default): with the TET option and fracture on, the crack
+   *  opening is kept out of eps_V. Each facet's normal strain increment
+   *  enters Eq. 4 weighted by its committed share that is not crack
+   *  opening (1 - d in tension, 1 in compression), so eps_V,e advances by
+   *  bv_e . (u - u_old) with bv_e rebuilt at every commit. Without it an
+   *  opening crack inflates eps_V of its tetrahedra, loads and damages
+   *  their intact facets and locks the specimen (docs/formulation.md,
+   *  "Volumetric strain and cracks"). 0: Eq. 4 on the total strains. */
+  int exclude_crack;
 } ldpmp_lattice_options;
 
 void ldpmp_lattice_options_defaults(ldpmp_lattice_options *o);
@@ -101,7 +110,9 @@ void ldpmp_lattice_pattern(const ldpmp_lattice *lat, size_t *n,
 /**
  * Facet strains for displacement vector @p u (dof_count): eps (4*facet_count,
  * order eps_V, eps_N, eps_M, eps_L) — the volumetric strain per the chosen
- * option (0 with the classical split). Pure kinematics, no state change.
+ * option (0 with the classical split). No state change; with crack
+ * exclusion (ldpmp_lattice_options.exclude_crack) eps_V is the committed
+ * value plus the weighted increment from the committed displacements.
  */
 int ldpmp_lattice_strains(const ldpmp_lattice *lat, const double *u,
                           double *eps);

@@ -111,7 +111,8 @@ const ldpmp_key ldpmp_schema_run_solver[] = {
             "initial: keep one factor across steps while it converges"},
     {.name = "rtol", .type = LDPMP_KEY_REAL, .def = "1e-6",
      .range = "(0, 1)", .doc = "residual tolerance relative to the "
-                               "reaction/load scale"},
+                               "reaction/load scale (the largest reached "
+                               "so far in the run)"},
     {.name = "atol_force", .type = LDPMP_KEY_REAL, .unit = "N", .def = "0",
      .range = "[0, inf)",
      .doc = "absolute residual floor; 0: 1e-10 E l_mean^2"},
@@ -132,6 +133,10 @@ const ldpmp_key ldpmp_schema_run_solver[] = {
      .choices = "tet|volume|cell", .def = "tet",
      .doc = "eps_V: tet = Eq. 4 per tetrahedron; volume = linearised volume "
             "change; cell = per particle cell (less locking near nu = 0.5)"},
+    {.name = "exclude_crack_opening", .type = LDPMP_KEY_BOOL, .def = "true",
+     .doc = "tet option with fracture: keep crack opening out of eps_V "
+            "(each facet's normal strain increment weighted by 1 - d in "
+            "tension); false = Eq. 4 on total strains, which locks cracks"},
     {.name = "tangent", .type = LDPMP_KEY_ENUM, .choices = "numerical|material",
      .def = "numerical",
      .doc = "on damaged facets: forward differences of the facet law "
@@ -241,6 +246,7 @@ int ldpmp_cli_read_run(const ldpmp_input *in, ldpmp_run_config *cfg) {
       (ldpmp_volstrain_kind)ldpmp_input_enum(in, "solver.volumetric_strain");
   lo->threads = (int)ldpmp_input_int(in, "solver.threads");
   lo->numerical_tangent = ldpmp_input_enum(in, "solver.tangent") == 0;
+  lo->exclude_crack = ldpmp_input_bool(in, "solver.exclude_crack_opening");
   const char *name = ldpmp_input_string(in, "output.name");
   if (!name[0] || strchr(name, '/') || strlen(name) >= sizeof cfg->name) {
     return ldpmp_input_error(in, "output.name",

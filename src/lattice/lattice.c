@@ -42,6 +42,19 @@ struct ldpmp_lattice {
   size_t *elem_facet_ptr;
   size_t *elem_facets;
   double *elem_bv;  /* 6 * elem_node_ptr[e] offset; NULL without V-D */
+  /* crack exclusion (TET option): eps_V,e = bv_e . u - (1 - p) o_e with
+   * bv_e = sum_k vw_k Gamma_k l_k / (3 Omega_e0) B_N,k, vw_k the committed
+   * weight of facet k (1 - d in tension, 1 in compression), rebuilt at
+   * each commit; o_e (elem_voff) the part of the eps_V drops of the
+   * reweightings not yet applied, p = min(1, dt / dt_ref) the share a step
+   * applies (all of it in a full step, less in a cut one, so that step
+   * cutting also shrinks the drop); elem_dbv (24 per element) the change
+   * of bv_e at the last commit and elem_hs = 1/2 sum_k Gamma_k l_k
+   * (sigma_V - sigma_ND)_k then, for the work of the force change the
+   * reweighting caused; released = the energy given up by both (J) */
+  int exclude_crack;
+  double *facet_vw, *elem_voff, *elem_dbv, *elem_hs;
+  double released, dt_ref, relax_p, relax_p_eval, dt_eval;
   int *elem_pair;   /* per element ns*ns: index of node a in adj(b); NULL if
                        too large (then binary search) */
   size_t *elem_pair_ptr;
@@ -56,6 +69,7 @@ struct ldpmp_lattice {
   ldpmp_facet_state *st_old, *st_new;
   double *eps_old, *eps_new, *sig_old, *sig_new, *tan_new;
   double *u_old;
+  double *sig_prev; /* stresses of the commit before (crack exclusion) */
 
   int threads;
   ldpmp_facet_integrator **work;
@@ -70,6 +84,7 @@ void ldpmp_lattice_options_defaults(ldpmp_lattice_options *o) {
   ldpmp_integrator_options_defaults(&o->integrator_options);
   o->threads = 0;
   o->numerical_tangent = 1;
+  o->exclude_crack = 1;
 }
 
 static double now_seconds(void) {
@@ -142,6 +157,9 @@ void ldpmp_lattice_destroy(ldpmp_lattice **plat) {
     return;
   }
   ldpmp_lattice *L = *plat;
+  free(L->elem_voff);
+  free(L->elem_dbv);
+  free(L->elem_hs);
   free(L->B);
   free(L->gamma_l);
   free(L->facet_li);
@@ -152,6 +170,7 @@ void ldpmp_lattice_destroy(ldpmp_lattice **plat) {
   free(L->elem_facet_ptr);
   free(L->elem_facets);
   free(L->elem_bv);
+  free(L->facet_vw);
   free(L->elem_pair);
   free(L->elem_pair_ptr);
   free(L->adj_ptr);
@@ -166,6 +185,7 @@ void ldpmp_lattice_destroy(ldpmp_lattice **plat) {
   free(L->sig_new);
   free(L->tan_new);
   free(L->u_old);
+  free(L->sig_prev);
   if (L->work) {
     for (int t = 0; t < L->threads; t++) {
       ldpmp_facet_integrator_destroy(&L->work[t]);
@@ -176,6 +196,121 @@ void ldpmp_lattice_destroy(ldpmp_lattice **plat) {
   free(L->scratch);
   free(L);
   *plat = NULL;
+}
+
+/* Eq. 4 row of tetrahedron e: eps_V,e = bv . u with bv = sum_k vw_k
+ * Gamma_k l_k / (3 Omega_e0) B_N,k (vw_k = 1 without crack exclusion) */
+static void tet_volumetric_row(ldpmp_lattice *L, size_t e) {
+  double *bv = L->elem_bv + 24 * e;
+  double vol0 = L->mesh->tet_volume[e];
+  memset(bv, 0, 24 * sizeof(double));
+  for (int q = 0; q < 12; q++) {
+    size_t k = 12 * e + q;
+    double w = L->gamma_l[k] / (3.0 * vol0);
+    if (L->facet_vw) {
+      w *= L->facet_vw[k];
+    }
+    const double *bn = L->B + 36 * k; /* row N */
+    int li = L->facet_li[k], lj = L->facet_lj[k];
+    for (int d = 0; d < 6; d++) {
+      bv[6 * li + d] += w * bn[d];
+      bv[6 * lj + d] += w * bn[6 + d];
+    }
+  }
+}
+
+/* Committed weight of facet k in the crack-excluding eps_V: the share of
+ * its normal strain increment that is not crack opening under the secant
+ * damage law, 1 - d while the facet is in tension (sigma_N,eff > 0), 1 in
+ * compression (the crack is closed). */
+static double facet_volumetric_weight(const ldpmp_lattice *L, size_t k) {
+  const ldpmp_facet_state *st = &L->st_old[k];
+  double d = ldpmp_facet_damage(L->mat, st);
+  if (!(d > 0.0) || !(st->sig_V_eff + st->sig_D_eff[0] > 0.0)) {
+    return 1.0;
+  }
+  return 1.0 - d;
+}
+
+/* At a commit (committed states, stresses and u_old current; dt the
+ * committed step): add the work the facets did on the applied share p of
+ * the pending drops (trapezoidal, as the facet law integrates its work),
+ * keep the rest pending, then refresh the weights and rebuild the rows of
+ * the tetrahedra whose weights changed, adding the drop of eps_V,e at u_old
+ * that the new row implies to the pending part (so eps_V,e is continuous
+ * in u at the commit). @p restore: rebuild every row from the states
+ * (checkpoint load), no work and no new drop. */
+static void update_volumetric_weights(ldpmp_lattice *L, int restore,
+                                      double dt) {
+  if (!L->facet_vw) {
+    return;
+  }
+  double p = restore ? 0.0 : L->relax_p_eval;
+  for (size_t e = 0; e < L->elem_count; e++) {
+    double *bv = L->elem_bv + 24 * e;
+    const size_t *nodes = L->elem_nodes + 4 * e;
+    double off = L->elem_voff[e];
+    if (off != 0.0 && p > 0.0) {
+      double s = 0.0;
+      for (int q = 0; q < 12; q++) {
+        size_t k = 12 * e + q;
+        const double *so = L->sig_prev + 4 * k, *sn = L->sig_old + 4 * k;
+        s += L->gamma_l[k] * 0.5 * ((so[0] - so[1]) + (sn[0] - sn[1]));
+      }
+      /* the facets' strain changed by p off at no node motion */
+      L->released -= s * p * off;
+      L->elem_voff[e] = off = (1.0 - p) * off;
+    }
+    int changed = restore;
+    for (int q = 0; q < 12; q++) {
+      size_t k = 12 * e + q;
+      double w = facet_volumetric_weight(L, k);
+      if (w != L->facet_vw[k]) {
+        L->facet_vw[k] = w;
+        changed = 1;
+      }
+    }
+    double *dbv = L->elem_dbv + 24 * e;
+    if (!changed) {
+      if (L->elem_hs[e] != 0.0) {
+        memset(dbv, 0, 24 * sizeof(double));
+        L->elem_hs[e] = 0.0;
+      }
+      continue;
+    }
+    double before = 0.0, after = 0.0;
+    memcpy(dbv, bv, 24 * sizeof(double));
+    for (int a = 0; a < 4; a++) {
+      for (int d = 0; d < 6; d++) {
+        before += bv[6 * a + d] * L->u_old[6 * nodes[a] + (size_t)d];
+      }
+    }
+    tet_volumetric_row(L, e);
+    if (restore) {
+      continue;
+    }
+    for (int a = 0; a < 4; a++) {
+      for (int d = 0; d < 6; d++) {
+        after += bv[6 * a + d] * L->u_old[6 * nodes[a] + (size_t)d];
+      }
+    }
+    L->elem_voff[e] = off + (after - before);
+    {
+      double hs = 0.0;
+      for (int q = 0; q < 24; q++) {
+        dbv[q] = bv[q] - dbv[q];
+      }
+      for (int q = 0; q < 12; q++) {
+        size_t k = 12 * e + q;
+        const double *sn = L->sig_old + 4 * k;
+        hs += L->gamma_l[k] * 0.5 * (sn[0] - sn[1]);
+      }
+      L->elem_hs[e] = hs;
+    }
+  }
+  if (!restore) {
+    L->dt_ref = dt;
+  }
 }
 
 /* Build elements for the per-tet options. */
@@ -226,7 +361,24 @@ static int build_tet_elements(ldpmp_lattice *L) {
     return LDPMP_SUCCESS;
   }
   L->elem_bv = calloc(24 * ne, sizeof(double));
-  if (!L->elem_bv) {
+  if (L->opt.exclude_crack && L->opt.volstrain == LDPMP_VOLSTRAIN_TET &&
+      L->mat->fracture) {
+    L->exclude_crack = 1;
+    L->facet_vw = malloc(12 * ne * sizeof(double));
+    L->elem_voff = calloc(ne + 1, sizeof(double));
+    L->elem_dbv = calloc(24 * ne + 1, sizeof(double));
+    L->elem_hs = calloc(ne + 1, sizeof(double));
+    L->relax_p = L->relax_p_eval = 1.0;
+    L->sig_prev = calloc(48 * ne + 1, sizeof(double));
+    if (L->facet_vw) {
+      for (size_t k = 0; k < 12 * ne; k++) {
+        L->facet_vw[k] = 1.0;
+      }
+    }
+  }
+  if (!L->elem_bv ||
+      (L->exclude_crack && (!L->facet_vw || !L->elem_voff || !L->sig_prev ||
+                            !L->elem_dbv || !L->elem_hs))) {
     return LDPMP_ERROR(LDPMP_ENOMEM, "lattice: out of memory (bv)");
   }
   for (size_t e = 0; e < ne; e++) {
@@ -239,16 +391,7 @@ static int build_tet_elements(ldpmp_lattice *L) {
                          e, vol0);
     }
     if (L->opt.volstrain == LDPMP_VOLSTRAIN_TET) {
-      for (int q = 0; q < 12; q++) {
-        size_t k = 12 * e + q;
-        double w = L->gamma_l[k] / (3.0 * vol0);
-        const double *bn = L->B + 36 * k; /* row N */
-        int li = L->facet_li[k], lj = L->facet_lj[k];
-        for (int d = 0; d < 6; d++) {
-          bv[6 * li + d] += w * bn[d];
-          bv[6 * lj + d] += w * bn[6 + d];
-        }
-      }
+      tet_volumetric_row(L, e);
     } else { /* linearised volume change, translations only */
       const double *x[4];
       for (int a = 0; a < 4; a++) {
@@ -792,6 +935,9 @@ static void element_strains(const ldpmp_lattice *L, size_t e, const double *u,
         ev += bv[6 * a + d] * ua[d];
       }
     }
+    if (L->elem_voff) {
+      ev -= (1.0 - L->relax_p) * L->elem_voff[e];
+    }
   }
   for (size_t p = L->elem_facet_ptr[e]; p < L->elem_facet_ptr[e + 1]; p++) {
     size_t k = L->elem_facets[p];
@@ -863,6 +1009,10 @@ int ldpmp_lattice_evaluate(ldpmp_lattice *L, const double *u, double dt,
                            ldpmp_lattice_stats *stats) {
   const ldpmp_mesh *M = L->mesh;
   double t0 = now_seconds();
+  /* share of the pending eps_V drops (crack exclusion) this step applies */
+  L->dt_eval = dt;
+  L->relax_p = (L->dt_ref > 0.0 && dt < L->dt_ref) ? dt / L->dt_ref : 1.0;
+  L->relax_p_eval = L->relax_p;
   /* 1. strains (pure kinematics) */
   ldpmp_lattice_strains(L, u, L->eps_new);
   /* 2. facet updates in parallel; deterministic per facet */
@@ -1081,10 +1231,35 @@ int ldpmp_lattice_set_numerical_tangent(ldpmp_lattice *lat, int on) {
 
 void ldpmp_lattice_commit(ldpmp_lattice *L, const double *u) {
   size_t nf = L->facet_count;
+  if (L->elem_hs) {
+    /* the last reweighting changed the internal force at fixed stress by
+       sum_e hs_e 2 dbv_e; over this step's motion that force change did the
+       work hs_e dbv_e . du (trapezoidal, as the external work is summed),
+       which no load supplied */
+    for (size_t e = 0; e < L->elem_count; e++) {
+      if (L->elem_hs[e] == 0.0) {
+        continue;
+      }
+      const double *dbv = L->elem_dbv + 24 * e;
+      const size_t *nodes = L->elem_nodes + 4 * e;
+      double w = 0.0;
+      for (int a = 0; a < 4; a++) {
+        for (int d = 0; d < 6; d++) {
+          size_t g = 6 * nodes[a] + (size_t)d;
+          w += dbv[6 * a + d] * (u[g] - L->u_old[g]);
+        }
+      }
+      L->released -= L->elem_hs[e] * w;
+    }
+  }
+  if (L->sig_prev) {
+    memcpy(L->sig_prev, L->sig_old, 4 * nf * sizeof(double));
+  }
   memcpy(L->st_old, L->st_new, nf * sizeof(ldpmp_facet_state));
   memcpy(L->eps_old, L->eps_new, 4 * nf * sizeof(double));
   memcpy(L->sig_old, L->sig_new, 4 * nf * sizeof(double));
   memcpy(L->u_old, u, L->dof_count * sizeof(double));
+  update_volumetric_weights(L, 0, L->dt_eval);
 }
 
 void ldpmp_lattice_energies(const ldpmp_lattice *L, double *internal,
@@ -1095,11 +1270,14 @@ void ldpmp_lattice_energies(const ldpmp_lattice *L, double *internal,
     wi += w * L->st_old[k].work;
     ed += w * ldpmp_facet_dissipated(&L->st_old[k]);
   }
+  /* the facets' work includes the work on the eps_V drops of crack
+   * exclusion, done by no node: the energy they release (stored elastic
+   * volumetric energy of a cracking tetrahedron) is dissipated in the crack */
   if (internal) {
-    *internal = wi;
+    *internal = wi + L->released;
   }
   if (dissipated) {
-    *dissipated = ed;
+    *dissipated = ed + L->released;
   }
 }
 
@@ -1116,7 +1294,8 @@ const double *ldpmp_lattice_committed_stress(const ldpmp_lattice *lat) {
 size_t ldpmp_lattice_state_bytes(const ldpmp_lattice *lat) {
   size_t nf = lat->facet_count;
   return nf * sizeof(ldpmp_facet_state) + 8 * nf * sizeof(double) +
-         lat->dof_count * sizeof(double);
+         lat->dof_count * sizeof(double) +
+         (lat->exclude_crack ? (26 * lat->elem_count + 2) * sizeof(double) : 0);
 }
 
 void ldpmp_lattice_state_save(const ldpmp_lattice *lat, void *buf) {
@@ -1129,6 +1308,18 @@ void ldpmp_lattice_state_save(const ldpmp_lattice *lat, void *buf) {
   memcpy(p, lat->sig_old, 4 * nf * sizeof(double));
   p += 4 * nf * sizeof(double);
   memcpy(p, lat->u_old, lat->dof_count * sizeof(double));
+  if (lat->exclude_crack) {
+    p += lat->dof_count * sizeof(double);
+    memcpy(p, lat->elem_voff, lat->elem_count * sizeof(double));
+    p += lat->elem_count * sizeof(double);
+    memcpy(p, lat->elem_dbv, 24 * lat->elem_count * sizeof(double));
+    p += 24 * lat->elem_count * sizeof(double);
+    memcpy(p, lat->elem_hs, lat->elem_count * sizeof(double));
+    p += lat->elem_count * sizeof(double);
+    memcpy(p, &lat->released, sizeof(double));
+    p += sizeof(double);
+    memcpy(p, &lat->dt_ref, sizeof(double));
+  }
 }
 
 void ldpmp_lattice_state_load(ldpmp_lattice *lat, const void *buf) {
@@ -1141,6 +1332,19 @@ void ldpmp_lattice_state_load(ldpmp_lattice *lat, const void *buf) {
   memcpy(lat->sig_old, p, 4 * nf * sizeof(double));
   p += 4 * nf * sizeof(double);
   memcpy(lat->u_old, p, lat->dof_count * sizeof(double));
+  update_volumetric_weights(lat, 1, 0.0);
+  if (lat->exclude_crack) {
+    p += lat->dof_count * sizeof(double);
+    memcpy(lat->elem_voff, p, lat->elem_count * sizeof(double));
+    p += lat->elem_count * sizeof(double);
+    memcpy(lat->elem_dbv, p, 24 * lat->elem_count * sizeof(double));
+    p += 24 * lat->elem_count * sizeof(double);
+    memcpy(lat->elem_hs, p, lat->elem_count * sizeof(double));
+    p += lat->elem_count * sizeof(double);
+    memcpy(&lat->released, p, sizeof(double));
+    p += sizeof(double);
+    memcpy(&lat->dt_ref, p, sizeof(double));
+  }
   memcpy(lat->st_new, lat->st_old, nf * sizeof(ldpmp_facet_state));
   memcpy(lat->eps_new, lat->eps_old, 4 * nf * sizeof(double));
   memcpy(lat->sig_new, lat->sig_old, 4 * nf * sizeof(double));
