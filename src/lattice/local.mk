@@ -18,6 +18,11 @@ check_PROGRAMS += tests/test_lattice_elastic
 tests_test_lattice_elastic_SOURCES = tests/test_lattice_elastic.c tests/mesh_util.h
 tests_test_lattice_elastic_LDADD = libldpmp.la $(LDPMP_DEPS_LIBS)
 TESTS += tests/test_lattice_elastic
+
+check_PROGRAMS += tests/test_lattice_visco
+tests_test_lattice_visco_SOURCES = tests/test_lattice_visco.c tests/mesh_util.h
+tests_test_lattice_visco_LDADD = libldpmp.la $(LDPMP_DEPS_LIBS)
+TESTS += tests/test_lattice_visco
 EXTRA_DIST += scripts/plot_elastic_homogeneity.py
 check_PROGRAMS += tests/test_solver
 tests_test_solver_SOURCES = tests/test_solver.c tests/mesh_util.h
