@@ -99,12 +99,14 @@ else
   echo "ok $((n=n+1)) - # SKIP no Python with vtk"
 fi
 
-# 5. restart bit for bit: stop after step 4, restart, compare with run a
+# 5. restart bit for bit: stop after step 7 (facets cracked at step 6, so the
+#    checkpoint holds damage and pending volumetric-strain drops), restart,
+#    compare with run a
 cfg tens "$w/out_b" "$PLATENS" "$TENS" "" > "$w/tensb.cfg"
-"$LDPMP" -q run --stop-after 4 "$w/tensb.cfg" 2>"$w/err"; rc=$?
+"$LDPMP" -q run --stop-after 7 "$w/tensb.cfg" 2>"$w/err"; rc=$?
 rows=$(($(wc -l < "$w/out_b/tens/run.csv") - 1))
-[ $rc -eq 0 ] && [ "$rows" -eq 4 ] && [ -s "$w/out_b/tens/checkpoint.bin" ]
-ok $? "--stop-after 4: 4 rows and a checkpoint"
+[ $rc -eq 0 ] && [ "$rows" -eq 7 ] && [ -s "$w/out_b/tens/checkpoint.bin" ]
+ok $? "--stop-after 7: 7 rows and a checkpoint"
 echo "99,9,9,9" >> "$w/out_b/tens/run.csv"   # a row written after the checkpoint must go
 "$LDPMP" -q run --restart "$w/tensb.cfg" 2>"$w/err"; rc=$?
 ok $rc "--restart continues to the end $(head -c 200 "$w/err")"

@@ -54,6 +54,7 @@ struct ldpmp_lattice {
    * reweighting caused; released = the energy given up by both (J) */
   int exclude_crack;
   double *facet_vw, *elem_voff, *elem_dbv, *elem_hs;
+  double *facet_wst; /* committed (not extrapolated) weights */
   double released, dt_ref, relax_p, relax_p_eval, dt_eval;
   int *elem_pair;   /* per element ns*ns: index of node a in adj(b); NULL if
                        too large (then binary search) */
@@ -160,6 +161,7 @@ void ldpmp_lattice_destroy(ldpmp_lattice **plat) {
   free(L->elem_voff);
   free(L->elem_dbv);
   free(L->elem_hs);
+  free(L->facet_wst);
   free(L->B);
   free(L->gamma_l);
   free(L->facet_li);
@@ -220,9 +222,9 @@ static void tet_volumetric_row(ldpmp_lattice *L, size_t e) {
 }
 
 /* Committed weight of facet k in the crack-excluding eps_V: the share of
- * its normal strain increment that is not crack opening under the secant
- * damage law, 1 - d while the facet is in tension (sigma_N,eff > 0), 1 in
- * compression (the crack is closed). */
+ * its normal strain that is not crack opening under the secant damage law,
+ * 1 - d while the facet is in tension (sigma_N,eff > 0), 1 in compression
+ * (the crack is closed). */
 static double facet_volumetric_weight(const ldpmp_lattice *L, size_t k) {
   const ldpmp_facet_state *st = &L->st_old[k];
   double d = ldpmp_facet_damage(L->mat, st);
@@ -238,14 +240,13 @@ static double facet_volumetric_weight(const ldpmp_lattice *L, size_t k) {
  * keep the rest pending, then refresh the weights and rebuild the rows of
  * the tetrahedra whose weights changed, adding the drop of eps_V,e at u_old
  * that the new row implies to the pending part (so eps_V,e is continuous
- * in u at the commit). @p restore: rebuild every row from the states
- * (checkpoint load), no work and no new drop. */
-static void update_volumetric_weights(ldpmp_lattice *L, int restore,
-                                      double dt) {
+ * in u at the commit), and keeping the row change and the stress for the
+ * work of the force change over the next step. */
+static void update_volumetric_weights(ldpmp_lattice *L, double dt) {
   if (!L->facet_vw) {
     return;
   }
-  double p = restore ? 0.0 : L->relax_p_eval;
+  double p = L->relax_p_eval;
   for (size_t e = 0; e < L->elem_count; e++) {
     double *bv = L->elem_bv + 24 * e;
     const size_t *nodes = L->elem_nodes + 4 * e;
@@ -261,10 +262,20 @@ static void update_volumetric_weights(ldpmp_lattice *L, int restore,
       L->released -= s * p * off;
       L->elem_voff[e] = off = (1.0 - p) * off;
     }
-    int changed = restore;
+    int changed = 0;
     for (int q = 0; q < 12; q++) {
       size_t k = 12 * e + q;
       double w = facet_volumetric_weight(L, k);
+      {
+        /* the weight for the next step: the committed share, extrapolated
+           linearly from the last two commits to the end of the next step
+           (a predictor: the lag of plain committed weights costs first
+           order in the dissipated energy), clipped to [0, 1] */
+        double wp = L->facet_wst[k];
+        L->facet_wst[k] = w;
+        w = 2.0 * w - wp;
+        w = w < 0.0 ? 0.0 : (w > 1.0 ? 1.0 : w);
+      }
       if (w != L->facet_vw[k]) {
         L->facet_vw[k] = w;
         changed = 1;
@@ -286,9 +297,6 @@ static void update_volumetric_weights(ldpmp_lattice *L, int restore,
       }
     }
     tet_volumetric_row(L, e);
-    if (restore) {
-      continue;
-    }
     for (int a = 0; a < 4; a++) {
       for (int d = 0; d < 6; d++) {
         after += bv[6 * a + d] * L->u_old[6 * nodes[a] + (size_t)d];
@@ -308,9 +316,7 @@ static void update_volumetric_weights(ldpmp_lattice *L, int restore,
       L->elem_hs[e] = hs;
     }
   }
-  if (!restore) {
-    L->dt_ref = dt;
-  }
+  L->dt_ref = dt;
 }
 
 /* Build elements for the per-tet options. */
@@ -366,19 +372,20 @@ static int build_tet_elements(ldpmp_lattice *L) {
     L->exclude_crack = 1;
     L->facet_vw = malloc(12 * ne * sizeof(double));
     L->elem_voff = calloc(ne + 1, sizeof(double));
+    L->facet_wst = malloc(12 * ne * sizeof(double));
     L->elem_dbv = calloc(24 * ne + 1, sizeof(double));
     L->elem_hs = calloc(ne + 1, sizeof(double));
     L->relax_p = L->relax_p_eval = 1.0;
     L->sig_prev = calloc(48 * ne + 1, sizeof(double));
-    if (L->facet_vw) {
+    if (L->facet_vw && L->facet_wst) {
       for (size_t k = 0; k < 12 * ne; k++) {
-        L->facet_vw[k] = 1.0;
+        L->facet_vw[k] = L->facet_wst[k] = 1.0;
       }
     }
   }
   if (!L->elem_bv ||
       (L->exclude_crack && (!L->facet_vw || !L->elem_voff || !L->sig_prev ||
-                            !L->elem_dbv || !L->elem_hs))) {
+                            !L->elem_dbv || !L->elem_hs || !L->facet_wst))) {
     return LDPMP_ERROR(LDPMP_ENOMEM, "lattice: out of memory (bv)");
   }
   for (size_t e = 0; e < ne; e++) {
@@ -1259,7 +1266,7 @@ void ldpmp_lattice_commit(ldpmp_lattice *L, const double *u) {
   memcpy(L->eps_old, L->eps_new, 4 * nf * sizeof(double));
   memcpy(L->sig_old, L->sig_new, 4 * nf * sizeof(double));
   memcpy(L->u_old, u, L->dof_count * sizeof(double));
-  update_volumetric_weights(L, 0, L->dt_eval);
+  update_volumetric_weights(L, L->dt_eval);
 }
 
 void ldpmp_lattice_energies(const ldpmp_lattice *L, double *internal,
@@ -1295,7 +1302,7 @@ size_t ldpmp_lattice_state_bytes(const ldpmp_lattice *lat) {
   size_t nf = lat->facet_count;
   return nf * sizeof(ldpmp_facet_state) + 8 * nf * sizeof(double) +
          lat->dof_count * sizeof(double) +
-         (lat->exclude_crack ? (26 * lat->elem_count + 2) * sizeof(double) : 0);
+         (lat->exclude_crack ? (50 * lat->elem_count + 2) * sizeof(double) : 0);
 }
 
 void ldpmp_lattice_state_save(const ldpmp_lattice *lat, void *buf) {
@@ -1316,6 +1323,10 @@ void ldpmp_lattice_state_save(const ldpmp_lattice *lat, void *buf) {
     p += 24 * lat->elem_count * sizeof(double);
     memcpy(p, lat->elem_hs, lat->elem_count * sizeof(double));
     p += lat->elem_count * sizeof(double);
+    memcpy(p, lat->facet_vw, 12 * lat->elem_count * sizeof(double));
+    p += 12 * lat->elem_count * sizeof(double);
+    memcpy(p, lat->facet_wst, 12 * lat->elem_count * sizeof(double));
+    p += 12 * lat->elem_count * sizeof(double);
     memcpy(p, &lat->released, sizeof(double));
     p += sizeof(double);
     memcpy(p, &lat->dt_ref, sizeof(double));
@@ -1332,7 +1343,6 @@ void ldpmp_lattice_state_load(ldpmp_lattice *lat, const void *buf) {
   memcpy(lat->sig_old, p, 4 * nf * sizeof(double));
   p += 4 * nf * sizeof(double);
   memcpy(lat->u_old, p, lat->dof_count * sizeof(double));
-  update_volumetric_weights(lat, 1, 0.0);
   if (lat->exclude_crack) {
     p += lat->dof_count * sizeof(double);
     memcpy(lat->elem_voff, p, lat->elem_count * sizeof(double));
@@ -1341,9 +1351,16 @@ void ldpmp_lattice_state_load(ldpmp_lattice *lat, const void *buf) {
     p += 24 * lat->elem_count * sizeof(double);
     memcpy(lat->elem_hs, p, lat->elem_count * sizeof(double));
     p += lat->elem_count * sizeof(double);
+    memcpy(lat->facet_vw, p, 12 * lat->elem_count * sizeof(double));
+    p += 12 * lat->elem_count * sizeof(double);
+    memcpy(lat->facet_wst, p, 12 * lat->elem_count * sizeof(double));
+    p += 12 * lat->elem_count * sizeof(double);
     memcpy(&lat->released, p, sizeof(double));
     p += sizeof(double);
     memcpy(&lat->dt_ref, p, sizeof(double));
+    for (size_t e = 0; e < lat->elem_count; e++) {
+      tet_volumetric_row(lat, e); /* from the restored weights */
+    }
   }
   memcpy(lat->st_new, lat->st_old, nf * sizeof(ldpmp_facet_state));
   memcpy(lat->eps_new, lat->eps_old, 4 * nf * sizeof(double));
