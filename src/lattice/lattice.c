@@ -861,6 +861,17 @@ int ldpmp_lattice_create(const ldpmp_mesh *mesh, const ldpmp_material *mat,
     ldpmp_facet_state_init(mat, &L->st_old[k]);
     L->st_new[k] = L->st_old[k];
   }
+  if (L->vd && mat->fracture && L->opt.volstrain != LDPMP_VOLSTRAIN_TET) {
+    ldpmp_log_warn("lattice: volumetric strain '%s' counts crack opening as "
+                   "volumetric strain, which locks cracks; use 'tet' for "
+                   "fracture (docs/formulation.md, \"Volumetric strain and "
+                   "cracks\")",
+                   L->opt.volstrain == LDPMP_VOLSTRAIN_CELL ? "cell"
+                                                            : "volume");
+  } else if (L->vd && mat->fracture && !L->opt.exclude_crack) {
+    ldpmp_log_warn("lattice: crack opening is counted in eps_V "
+                   "(exclude_crack_opening = false): cracks lock");
+  }
   if (L->vd && L->opt.volstrain == LDPMP_VOLSTRAIN_CELL) {
     rc = build_cell_elements(L);
   } else {
