@@ -69,6 +69,9 @@ if runs.get("tension_explicit") and runs["tension_explicit"]["rows"] and \
     ip = int(np.argmax(Fe))
     m = min(ip + 1, len(tc))
     err = float(np.max(np.abs(Fc[:m] - Fe[:m])) / Fe[ip])
+    print("NOTE|tension: peak of the explicit run %.1f N at step %d (t = %.4g s); compared over "
+          "steps 1..%d%s" % (Fe[ip], ip + 1, te[ip], m,
+                             "" if m == ip + 1 else " (the CVODE run stopped before the peak)"))
     check("tension up to the peak: max abs(F_cvode - F_explicit) / F_peak (linear chain: "
           "same discrete problem)", err, err <= 1e-3, "<= 1e-3")
 
