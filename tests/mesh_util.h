@@ -1,6 +1,7 @@
 /* ldpmp tests: small random box meshes for the lattice and solver tests
  * (header only). d_min = 2 mm, filler fraction 0.25 with shortfall allowed,
- * so a test meshes in well under a second and fails only on real errors. */
+ * so a test meshes in well under a second and fails only on real errors.
+ * Also the linear three-unit chain material those tests share. */
 #ifndef LDPMP_TESTS_MESH_UTIL_H
 #define LDPMP_TESTS_MESH_UTIL_H
 
@@ -8,6 +9,7 @@
 #include <string.h>
 
 #include "ldpmp/geometry.h"
+#include "ldpmp/material.h"
 
 /* Box [0,lx]x[0,ly]x[0,lz] (m), particles 2 mm .. d_max (m), given seed.
  * Returns NULL (after a "# geometry:" diagnostic) on failure. */
@@ -32,6 +34,26 @@ static inline ldpmp_mesh *test_box_mesh(double lx, double ly, double lz,
     return NULL;
   }
   return m;
+}
+
+/* E = 3 GPa, Poisson ratio nu, a linear Leonov chain of three units
+ * (0.5 GPa / 10 s, 0.4 GPa / 1e3 s, 0.4 GPa / 1e5 s), long-term unit the
+ * remainder of E_D; no Eyring shift, no fracture. Finalized. */
+static inline void test_chain_material(ldpmp_material *m, double nu) {
+  ldpmp_material_defaults(m);
+  m->E = 3.0e9;
+  m->nu = nu;
+  m->chain_count = 3;
+  m->chain[0].E_mu = 0.5e9;
+  m->chain[0].theta_mu = 10.0;
+  m->chain[1].E_mu = 0.4e9;
+  m->chain[1].theta_mu = 1.0e3;
+  m->chain[2].E_mu = 0.4e9;
+  m->chain[2].theta_mu = 1.0e5;
+  const char *bad;
+  if (ldpmp_material_finalize(m, &bad)) {
+    printf("# material: %s\n", ldpmp_error_message());
+  }
 }
 
 #endif

@@ -28,23 +28,6 @@
 #include "mesh_util.h"
 #include "tap.h"
 
-static void chain_material(ldpmp_material *m) {
-  ldpmp_material_defaults(m);
-  m->E = 3.0e9;
-  m->nu = 0.35;
-  m->chain_count = 3;
-  m->chain[0].E_mu = 0.5e9;
-  m->chain[0].theta_mu = 10.0;
-  m->chain[1].E_mu = 0.4e9;
-  m->chain[1].theta_mu = 1.0e3;
-  m->chain[2].E_mu = 0.4e9;
-  m->chain[2].theta_mu = 1.0e5;
-  const char *bad;
-  if (ldpmp_material_finalize(m, &bad)) {
-    printf("# material: %s\n", ldpmp_error_message());
-  }
-}
-
 /* time grid: 5 ramp steps to 0.1 s, then 40 steps growing by 1.3 to 1e6 s */
 #define NSTEP 45
 static void time_grid(double t[NSTEP + 1]) {
@@ -222,7 +205,7 @@ int main(void) {
     return tap_done();
   }
   ldpmp_material mat;
-  chain_material(&mat);
+  test_chain_material(&mat, 0.35);
   /* uniaxial strain along z (volumetric and deviatoric parts) and pure
      shear in x-y (isochoric: eps_V = 0 exactly with the volume option) */
   const double Hz[9] = {0, 0, 0, 0, 0, 0, 0, 0, 1e-4};

@@ -93,23 +93,6 @@ static void rig_destroy(rig *r) {
   ldpmp_lattice_destroy(&r->lat);
 }
 
-static void visco_material(ldpmp_material *m) {
-  ldpmp_material_defaults(m);
-  m->E = 3.0e9;
-  m->nu = 0.3;
-  m->chain_count = 3;
-  m->chain[0].E_mu = 0.5e9;
-  m->chain[0].theta_mu = 10.0;
-  m->chain[1].E_mu = 0.4e9;
-  m->chain[1].theta_mu = 1.0e3;
-  m->chain[2].E_mu = 0.4e9;
-  m->chain[2].theta_mu = 1.0e5;
-  const char *bad;
-  if (ldpmp_material_finalize(m, &bad)) {
-    printf("# material: %s\n", ldpmp_error_message());
-  }
-}
-
 int main(void) {
   tap_plan(13);
   ldpmp_mesh *M = make_mesh(0.010, 5);
@@ -123,7 +106,7 @@ int main(void) {
   /* ---- 1. relaxation vs the single-facet chain */
   {
     ldpmp_material mat;
-    visco_material(&mat);
+    test_chain_material(&mat, 0.3);
     ldpmp_loading ld;
     memset(&ld, 0, sizeof ld);
     ld.segment_count = 2;
@@ -231,7 +214,7 @@ int main(void) {
   /* ---- 2. creep under a constant platen force */
   {
     ldpmp_material mat;
-    visco_material(&mat);
+    test_chain_material(&mat, 0.3);
     ldpmp_loading ld;
     memset(&ld, 0, sizeof ld);
     ld.segment_count = 2;
@@ -395,7 +378,7 @@ int main(void) {
   /* ---- 4./5. Newton variants and linear solvers give the same answer */
   {
     ldpmp_material mat;
-    visco_material(&mat);
+    test_chain_material(&mat, 0.3);
     ldpmp_loading ld;
     memset(&ld, 0, sizeof ld);
     ld.segment_count = 1;
