@@ -1,25 +1,41 @@
 /* make bench: lattice and solver costs on random prisms of increasing size.
  *
- * Per size (particle count set by the prism edge; default about 1k and 5k
- * particles, add 20k with LDPMP_BENCH_LARGE=1 or pass edge lengths in mm as
- * arguments):
+ * Per size (particle count set by the prism edge; default about 1k and 6k
+ * particles, add the large case, 28.6k particles and 269k DOFs, with
+ * LDPMP_BENCH_LARGE=1, or pass edge lengths in mm as arguments):
  *  - time of one facet-update pass and one assembly (residual + tangent);
  *  - KLU, CHOLMOD and UMFPACK on the same matrix (the elastic tangent with
- *    the bottom-face nodes fixed): analysis, factorisation, solve, and the
- *    ratios against CHOLMOD measured in the same run (KLU is skipped above
- *    LDPMP_BENCH_KLU_MAX unknowns, default 40000: its factor fill on 3D
- *    lattices grows too fast, 464 s at 61.5k unknowns on this machine class);
- *  - peak resident memory per DOF (getrusage);
+ *    the bottom-face nodes fixed): analysis, factorisation, solve, symbolic
+ *    analyses, and the ratios against CHOLMOD measured in the same run (KLU
+ *    is skipped above LDPMP_BENCH_KLU_MAX unknowns, default 40000: its factor
+ *    fill on 3D lattices grows too fast, 464 s at 61.5k unknowns on this
+ *    machine class; UMFPACK above LDPMP_BENCH_UMFPACK_MAX, default 100000:
+ *    213 s at 76.4k unknowns, about 10x that at 250k);
+ *  - peak resident memory per DOF (getrusage; the peak of the whole process
+ *    so far, so pass one edge length to measure one size alone);
  *  - Newton iterations per step, full against modified, in a short tension
  *    run into the softening range (smallest size only).
+ * BLAS comparison (first, before the sizes): the same CHOLMOD factorisation
+ * (prism edge LDPMP_BENCH_BLAS_EDGE mm, default 65, about 6k particles) in
+ * child processes of this program, each with LD_LIBRARY_PATH set to one BLAS
+ * of Debian's alternatives (reference netlib BLAS; OpenBLAS pthread with
+ * OPENBLAS_NUM_THREADS=1 and =2; OpenBLAS OpenMP with 2 threads), the
+ * library that dgemm_ actually resolves to printed by each child, and the
+ * ratio against the reference BLAS. A BLAS that is not installed is printed
+ * as skipped. LDPMP_BENCH_BLAS=0 leaves the comparison out.
  * Output: one CSV line per measurement (prefix "csv,") and a summary. */
-#define _POSIX_C_SOURCE 200809L
+#define _GNU_SOURCE /* dladdr, RTLD_DEFAULT (glibc >= 2.34: no -ldl) */
+#include <dlfcn.h>
+#include <limits.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/resource.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
 #include <time.h>
+#include <unistd.h>
 
 #include "ldpmp/geometry.h"
 #include "ldpmp/lattice.h"
@@ -147,7 +163,316 @@ static int newton_run(const ldpmp_mesh *M, const ldpmp_material *mat,
   return rc;
 }
 
+/* The elastic tangent of one prism with the bottom-face nodes fixed
+   (identity rows/columns), a right-hand side, and the cost of one facet
+   update pass and one assembly (mean of 3). */
+typedef struct {
+  ldpmp_mesh *M;
+  ldpmp_lattice *L;
+  size_t particles, n, nnz;
+  const int *cp, *ri;
+  double *kv, *b, *x;
+  double t_mesh, tf, ta;
+} tangent_system;
+
+static void system_free(tangent_system *y) {
+  free(y->kv);
+  free(y->b);
+  free(y->x);
+  ldpmp_lattice_destroy(&y->L);
+  ldpmp_mesh_destroy(&y->M);
+  memset(y, 0, sizeof *y);
+}
+
+static int system_build(double edge, const ldpmp_material *mat,
+                        tangent_system *y) {
+  memset(y, 0, sizeof *y);
+  double t0 = wall();
+  y->M = mesh_of(edge);
+  if (!y->M) {
+    return -1;
+  }
+  const ldpmp_mesh *M = y->M;
+  for (size_t a = 0; a < M->node_count; a++) {
+    y->particles += M->node_kind[a] == LDPMP_NODE_PARTICLE;
+  }
+  y->t_mesh = wall() - t0;
+  if (ldpmp_lattice_create(M, mat, NULL, &y->L)) {
+    fprintf(stderr, "bench_lattice: %s\n", ldpmp_error_message());
+    system_free(y);
+    return -1;
+  }
+  size_t n;
+  ldpmp_lattice_pattern(y->L, &n, &y->cp, &y->ri);
+  const int *cp = y->cp, *ri = y->ri;
+  y->n = n;
+  y->nnz = (size_t)cp[n];
+  double *u = calloc(n, sizeof(double)), *f = calloc(n, sizeof(double));
+  y->kv = calloc(y->nnz, sizeof(double));
+  /* a small affine stretch so the facet law does its elastic work */
+  for (size_t a = 0; a < M->node_count; a++) {
+    u[6 * a + 2] = 1e-4 * M->node_x[3 * a + 2];
+  }
+  ldpmp_lattice_stats ls;
+  int reps = 3;
+  for (int r = 0; r < reps; r++) {
+    ldpmp_lattice_evaluate(y->L, u, 0.0, f, y->kv, &ls);
+    y->tf += ls.facet_seconds / reps;
+    y->ta += ls.assembly_seconds / reps;
+  }
+  char *fixed = calloc(n, 1);
+  for (size_t a = 0; a < M->node_count; a++) {
+    if (M->node_x[3 * a + 2] < 1e-9) {
+      memset(fixed + 6 * a, 1, 6);
+    }
+  }
+  for (size_t j = 0; j < n; j++) {
+    for (int p = cp[j]; p < cp[j + 1]; p++) {
+      if (fixed[j] || fixed[ri[p]]) {
+        y->kv[p] = ((size_t)ri[p] == j) ? 1.0 : 0.0;
+      }
+    }
+  }
+  y->b = calloc(n, sizeof(double));
+  y->x = calloc(n, sizeof(double));
+  for (size_t d = 0; d < n; d++) {
+    y->b[d] = fixed[d] ? 0.0 : sin(0.1 * (double)d);
+  }
+  free(fixed);
+  free(u);
+  free(f);
+  return 0;
+}
+
+/* Analysis + factorisation, then a numeric refactorisation (timed alone:
+   factor_s) and a solve. */
+typedef struct {
+  int rc;
+  double analyze_s, factor_s, solve_s, factor_nnz;
+  long analyses, factorizations;
+} factor_result;
+
+static factor_result factor_twice(ldpmp_linear_kind kind,
+                                  const tangent_system *y) {
+  factor_result r;
+  memset(&r, 0, sizeof r);
+  ldpmp_linsolve *ls = NULL;
+  ldpmp_linsolve_stats st;
+  r.rc = ldpmp_linsolve_create(kind, y->n, y->cp, y->ri, &ls);
+  if (!r.rc) {
+    r.rc = ldpmp_linsolve_factor(ls, y->kv);
+  }
+  double first = 0.0;
+  if (!r.rc) {
+    ldpmp_linsolve_get_stats(ls, &st);
+    first = st.factor_seconds;
+    r.rc = ldpmp_linsolve_factor(ls, y->kv); /* numeric refactorisation */
+  }
+  if (!r.rc) {
+    r.rc = ldpmp_linsolve_solve(ls, y->b, y->x);
+  }
+  if (r.rc) {
+    printf("# %s failed: %s\n", ldpmp_linear_name(kind),
+           ldpmp_error_message());
+  }
+  memset(&st, 0, sizeof st);
+  if (ls) {
+    ldpmp_linsolve_get_stats(ls, &st);
+  }
+  r.analyze_s = st.analyze_seconds;
+  r.factor_s = r.rc ? NAN : st.factor_seconds - first;
+  r.solve_s = st.solve_seconds;
+  r.factor_nnz = st.factor_nnz;
+  r.analyses = st.analyses;
+  r.factorizations = st.factorizations;
+  ldpmp_linsolve_destroy(&ls);
+  return r;
+}
+
+/* The file the BLAS routine dgemm_ resolves to in this process, and
+   OpenBLAS's thread count (0 when the BLAS is not OpenBLAS). */
+static void blas_in_use(char *path, size_t len, int *threads) {
+  snprintf(path, len, "(dgemm_ not found)");
+  *threads = 0;
+  void *sym = dlsym(RTLD_DEFAULT, "dgemm_");
+  Dl_info di;
+  if (sym && dladdr(sym, &di) && di.dli_fname) {
+    char real[PATH_MAX];
+    snprintf(path, len, "%s",
+             realpath(di.dli_fname, real) ? real : di.dli_fname);
+  }
+  void *g = dlsym(RTLD_DEFAULT, "openblas_get_num_threads");
+  if (g) {
+    int (*get)(void);
+    memcpy(&get, &g, sizeof get); /* object to function pointer (POSIX) */
+    *threads = get();
+  }
+}
+
+static double peak_vmhwm_mib(void) {
+  FILE *fp = fopen("/proc/self/status", "r");
+  double kb = NAN;
+  char line[256];
+  while (fp && fgets(line, sizeof line, fp)) {
+    if (!strncmp(line, "VmHWM:", 6)) {
+      kb = atof(line + 6);
+    }
+  }
+  if (fp) {
+    fclose(fp);
+  }
+  return kb / 1024.0;
+}
+
+/* Child of the BLAS comparison: one CHOLMOD factorisation, one CSV line. */
+static int blas_child(const char *label, double edge,
+                      const ldpmp_material *mat) {
+  tangent_system y;
+  if (system_build(edge, mat, &y)) {
+    return 1;
+  }
+  factor_result r = factor_twice(LDPMP_LINEAR_CHOLMOD, &y);
+  char path[PATH_MAX + 32];
+  int thr;
+  blas_in_use(path, sizeof path, &thr);
+  printf("csv_blas,%s,%s,%d,%zu,%zu,%zu,%.3f,%.3f,%.0f,%ld,%.1f\n", label,
+         path, thr, y.particles, y.n, y.nnz, r.analyze_s, r.factor_s,
+         r.factor_nnz, r.analyses, peak_vmhwm_mib());
+  fflush(stdout);
+  system_free(&y);
+  return r.rc ? 1 : 0;
+}
+
+/* Parent of the BLAS comparison: run blas_child under each BLAS. */
+static void blas_compare(double edge) {
+  /* Debian's alternatives directories, under LDPMP_BENCH_BLAS_LIBDIR */
+  const char *libdir = getenv("LDPMP_BENCH_BLAS_LIBDIR")
+                           ? getenv("LDPMP_BENCH_BLAS_LIBDIR")
+                           : "/usr/lib/x86_64-linux-gnu";
+  struct {
+    const char *label, *sub, *threads;
+  } cfg[] = {
+      {"reference", "blas", "1"},
+      {"openblas-pthread-1", "openblas-pthread", "1"},
+      {"openblas-pthread-2", "openblas-pthread", "2"},
+      {"openblas-openmp-2", "openblas-openmp", "2"},
+  };
+  int nc = (int)(sizeof cfg / sizeof cfg[0]);
+  double t_ref = NAN;
+  char self[PATH_MAX];
+  ssize_t k = readlink("/proc/self/exe", self, sizeof self - 1);
+  if (k <= 0) {
+    printf("# BLAS comparison skipped: /proc/self/exe unreadable\n");
+    return;
+  }
+  self[k] = 0;
+  const char *old = getenv("LD_LIBRARY_PATH");
+  printf("csv_blas,blas,library,openblas_threads,particles,dofs,nnz,"
+         "analyze_s,factor_s,factor_nnz,analyses,peak_MiB\n");
+  fflush(stdout);
+  for (int c = 0; c < nc; c++) {
+    char dir[PATH_MAX], lib[PATH_MAX + 16];
+    struct stat sb;
+    snprintf(dir, sizeof dir, "%s/%s", libdir, cfg[c].sub);
+    snprintf(lib, sizeof lib, "%s/libblas.so.3", dir);
+    char realdir[PATH_MAX]; /* what the child's dgemm_ must resolve into */
+    if (stat(lib, &sb) || !realpath(dir, realdir)) {
+      printf("# BLAS %s: skipped (%s not installed)\n", cfg[c].label, lib);
+      continue;
+    }
+    /* the reference LAPACK lives beside the reference BLAS; OpenBLAS's
+       directory holds its own liblapack.so.3 */
+    char ldp[4 * PATH_MAX];
+    int is_ref = c == 0;
+    snprintf(ldp, sizeof ldp, "%s%s%s%s%s%s", dir, is_ref ? ":" : "",
+             is_ref ? libdir : "", is_ref ? "/lapack" : "", old ? ":" : "",
+             old ? old : "");
+    int fd[2];
+    if (pipe(fd)) {
+      continue;
+    }
+    pid_t pid = fork();
+    if (pid == 0) {
+      close(fd[0]);
+      dup2(fd[1], 1);
+      close(fd[1]);
+      char eb[64];
+      snprintf(eb, sizeof eb, "%.6g", edge);
+      setenv("LD_LIBRARY_PATH", ldp, 1);
+      setenv("OPENBLAS_NUM_THREADS", cfg[c].threads, 1);
+      setenv("OMP_NUM_THREADS", cfg[c].threads, 1);
+      setenv("LDPMP_BENCH_BLAS_CHILD", cfg[c].label, 1);
+      setenv("LDPMP_BENCH_BLAS_CHILD_EDGE", eb, 1);
+      execl(self, self, (char *)NULL);
+      _exit(127);
+    }
+    close(fd[1]);
+    FILE *in = fdopen(fd[0], "r");
+    char line[4 * PATH_MAX];
+    double t = NAN;
+    while (in && fgets(line, sizeof line, in)) {
+      fputs(line, stdout);
+      fflush(stdout);
+      if (!strncmp(line, "csv_blas,", 9)) {
+        /* fields: label, library, threads, particles, dofs, nnz, analyze,
+           factor, ... */
+        char *f = line;
+        for (int q = 0; q < 8 && f; q++) {
+          f = strchr(f, ',');
+          f = f ? f + 1 : NULL;
+        }
+        t = f ? atof(f) : NAN;
+        char *libf = strchr(line + 9, ',') + 1;
+        if (strncmp(libf, realdir, strlen(realdir))) {
+          printf("# BLAS %s: WARNING: dgemm_ did not resolve into %s\n",
+                 cfg[c].label, dir);
+          t = NAN;
+        }
+      }
+    }
+    if (in) {
+      fclose(in);
+    }
+    int status = 0;
+    waitpid(pid, &status, 0);
+    if (!WIFEXITED(status) || WEXITSTATUS(status)) {
+      printf("# BLAS %s: child failed (status %d)\n", cfg[c].label, status);
+      continue;
+    }
+    if (c == 0) {
+      t_ref = t;
+    }
+    printf("# BLAS %s (OPENBLAS_NUM_THREADS=OMP_NUM_THREADS=%s): CHOLMOD "
+           "factorisation %.3f s, reference BLAS / this = x%.2f\n",
+           cfg[c].label, cfg[c].threads, t, t_ref / t);
+    fflush(stdout);
+  }
+}
+
 int main(int argc, char **argv) {
+  ldpmp_log_set_level(LDPMP_LOG_WARN);
+  ldpmp_material mat;
+  material(&mat);
+  if (getenv("LDPMP_BENCH_BLAS_CHILD")) {
+    return blas_child(getenv("LDPMP_BENCH_BLAS_CHILD"),
+                      atof(getenv("LDPMP_BENCH_BLAS_CHILD_EDGE")), &mat);
+  }
+  {
+    char path[PATH_MAX + 32];
+    int thr;
+    blas_in_use(path, sizeof path, &thr);
+    const char *e = getenv("OPENBLAS_NUM_THREADS");
+    printf("# BLAS of this process (the sizes below): %s, OpenBLAS threads "
+           "%d (0: not OpenBLAS; OPENBLAS_NUM_THREADS=%s)\n",
+           path, thr, e ? e : "unset");
+  }
+  const char *bb = getenv("LDPMP_BENCH_BLAS");
+  if (!bb || strcmp(bb, "0")) {
+    const char *be = getenv("LDPMP_BENCH_BLAS_EDGE");
+    blas_compare(1e-3 * (be ? atof(be) : 65.0));
+  } else {
+    printf("# BLAS comparison skipped (LDPMP_BENCH_BLAS=0)\n");
+  }
   double edges[8];
   int ne = 0;
   for (int i = 1; i < argc && ne < 8; i++) {
@@ -155,73 +480,28 @@ int main(int argc, char **argv) {
   }
   if (ne == 0) {
     edges[ne++] = 0.038; /* ~1k particles */
-    edges[ne++] = 0.065; /* ~5k */
+    edges[ne++] = 0.065; /* 6.2k */
     if (getenv("LDPMP_BENCH_LARGE")) {
-      edges[ne++] = 0.103; /* ~20k */
+      edges[ne++] = 0.103; /* 28.6k particles, 269k DOFs */
     }
   }
   size_t klu_max = getenv("LDPMP_BENCH_KLU_MAX")
                        ? (size_t)atol(getenv("LDPMP_BENCH_KLU_MAX"))
                        : 40000;
-  ldpmp_log_set_level(LDPMP_LOG_WARN);
-  ldpmp_material mat;
-  material(&mat);
+  size_t umf_max = getenv("LDPMP_BENCH_UMFPACK_MAX")
+                       ? (size_t)atol(getenv("LDPMP_BENCH_UMFPACK_MAX"))
+                       : 100000;
   printf("csv,particles,nodes,facets,dofs,nnz,facet_update_s,assembly_s,"
          "solver,analyze_s,factor_s,solve_s,factor_nnz,peak_MiB,"
-         "peak_bytes_per_dof\n");
+         "peak_bytes_per_dof,analyses\n");
   for (int s = 0; s < ne; s++) {
-    double t0 = wall();
-    ldpmp_mesh *M = mesh_of(edges[s]);
-    if (!M) {
+    tangent_system y;
+    if (system_build(edges[s], &mat, &y)) {
       continue;
     }
-    size_t particles = 0;
-    for (size_t a = 0; a < M->node_count; a++) {
-      particles += M->node_kind[a] == LDPMP_NODE_PARTICLE;
-    }
-    double t_mesh = wall() - t0;
-    ldpmp_lattice *L = NULL;
-    if (ldpmp_lattice_create(M, &mat, NULL, &L)) {
-      fprintf(stderr, "bench_lattice: %s\n", ldpmp_error_message());
-      ldpmp_mesh_destroy(&M);
-      continue;
-    }
-    size_t n;
-    const int *cp, *ri;
-    ldpmp_lattice_pattern(L, &n, &cp, &ri);
-    size_t nnz = (size_t)cp[n];
-    double *u = calloc(n, sizeof(double)), *f = calloc(n, sizeof(double));
-    double *kv = calloc(nnz, sizeof(double));
-    /* a small affine stretch so the facet law does its elastic work */
-    for (size_t a = 0; a < M->node_count; a++) {
-      u[6 * a + 2] = 1e-4 * M->node_x[3 * a + 2];
-    }
-    ldpmp_lattice_stats ls;
-    double tf = 0, ta = 0;
-    int reps = 3;
-    for (int r = 0; r < reps; r++) {
-      ldpmp_lattice_evaluate(L, u, 0.0, f, kv, &ls);
-      tf += ls.facet_seconds / reps;
-      ta += ls.assembly_seconds / reps;
-    }
-    /* Dirichlet on the bottom-face nodes (identity rows/columns) */
-    char *fixed = calloc(n, 1);
-    for (size_t a = 0; a < M->node_count; a++) {
-      if (M->node_x[3 * a + 2] < 1e-9) {
-        memset(fixed + 6 * a, 1, 6);
-      }
-    }
-    for (size_t j = 0; j < n; j++) {
-      for (int p = cp[j]; p < cp[j + 1]; p++) {
-        if (fixed[j] || fixed[ri[p]]) {
-          kv[p] = ((size_t)ri[p] == j) ? 1.0 : 0.0;
-        }
-      }
-    }
-    double *b = calloc(n, sizeof(double)), *x = calloc(n, sizeof(double));
-    for (size_t d = 0; d < n; d++) {
-      b[d] = fixed[d] ? 0.0 : sin(0.1 * (double)d);
-    }
+    const ldpmp_mesh *M = y.M;
+    size_t n = y.n;
+    double pk_build = peak_mib(); /* mesh + lattice + one tangent */
     double fac[4] = {NAN, NAN, NAN, NAN};
     ldpmp_linear_kind kinds[3] = {LDPMP_LINEAR_CHOLMOD, LDPMP_LINEAR_UMFPACK,
                                   LDPMP_LINEAR_KLU};
@@ -231,51 +511,35 @@ int main(int argc, char **argv) {
                n, klu_max);
         continue;
       }
-      ldpmp_linsolve *ls2 = NULL;
-      ldpmp_linsolve_create(kinds[q], n, cp, ri, &ls2);
-      int rc = ldpmp_linsolve_factor(ls2, kv);
-      if (!rc) {
-        rc = ldpmp_linsolve_factor(ls2, kv); /* numeric refactorisation */
+      if (kinds[q] == LDPMP_LINEAR_UMFPACK && n > umf_max) {
+        printf("# %zu unknowns: UMFPACK skipped (> LDPMP_BENCH_UMFPACK_MAX = "
+               "%zu)\n",
+               n, umf_max);
+        continue;
       }
-      if (!rc) {
-        rc = ldpmp_linsolve_solve(ls2, b, x);
-      }
-      ldpmp_linsolve_stats st;
-      ldpmp_linsolve_get_stats(ls2, &st);
-      if (rc) {
-        printf("# %s failed: %s\n", ldpmp_linear_name(kinds[q]),
-               ldpmp_error_message());
-      }
-      /* factor_s: the second (numeric only) factorisation */
-      double tfac = st.factor_seconds / (double)st.factorizations;
-      fac[kinds[q]] = tfac;
+      factor_result r = factor_twice(kinds[q], &y);
+      fac[kinds[q]] = r.factor_s;
       double pk = peak_mib();
       printf("csv,%zu,%zu,%zu,%zu,%zu,%.4f,%.4f,%s,%.4f,%.4f,%.5f,%.0f,%.1f,"
-             "%.0f\n",
-             particles, M->node_count, M->facet_count, n, nnz, tf, ta,
-             ldpmp_linear_name(kinds[q]), st.analyze_seconds, tfac,
-             st.solve_seconds, st.factor_nnz, pk, pk * 1048576.0 / (double)n);
+             "%.0f,%ld\n",
+             y.particles, M->node_count, M->facet_count, n, y.nnz, y.tf, y.ta,
+             ldpmp_linear_name(kinds[q]), r.analyze_s, r.factor_s, r.solve_s,
+             r.factor_nnz, pk, pk * 1048576.0 / (double)n, r.analyses);
       fflush(stdout);
-      ldpmp_linsolve_destroy(&ls2);
     }
     printf("# %zu particles (%zu nodes, %zu facets, %zu DOFs, %zu nnz; mesh "
            "%.1f s): facet updates %.4f s + assembly %.4f s per iteration; "
            "factorisation cholmod %.3f s, umfpack %.3f s (x%.1f), klu %.3f s "
-           "(x%.1f); facets+assembly / cholmod factor = %.2f\n",
-           particles, M->node_count, M->facet_count, n, nnz, t_mesh, tf, ta,
-           fac[LDPMP_LINEAR_CHOLMOD], fac[LDPMP_LINEAR_UMFPACK],
+           "(x%.1f); facets+assembly / cholmod factor = %.3f; peak RSS so "
+           "far %.1f MiB (%.1f MiB before the first factorisation)\n",
+           y.particles, M->node_count, M->facet_count, n, y.nnz, y.t_mesh,
+           y.tf, y.ta, fac[LDPMP_LINEAR_CHOLMOD], fac[LDPMP_LINEAR_UMFPACK],
            fac[LDPMP_LINEAR_UMFPACK] / fac[LDPMP_LINEAR_CHOLMOD],
            fac[LDPMP_LINEAR_KLU],
            fac[LDPMP_LINEAR_KLU] / fac[LDPMP_LINEAR_CHOLMOD],
-           (tf + ta) / fac[LDPMP_LINEAR_CHOLMOD]);
-    free(fixed);
-    free(b);
-    free(x);
-    free(u);
-    free(f);
-    free(kv);
-    ldpmp_lattice_destroy(&L);
-    ldpmp_mesh_destroy(&M);
+           (y.tf + y.ta) / fac[LDPMP_LINEAR_CHOLMOD], peak_mib(), pk_build);
+    fflush(stdout);
+    system_free(&y);
   }
   /* Newton full vs modified on a small prism (each iteration refactors in
      full Newton, so this is kept small) */
