@@ -96,9 +96,9 @@ if not quick:
         g1, g2 = ref[1]["GF"], ref[2]["GF"]
         rel = abs(g1 - g2) / g2
         check("step refinement, L = 6 mm: abs(D(N) - D(2N)) / D(2N), dissipated energy per "
-              "ligament area at the end of loading (u = 0.5 mm), N = %d and 2N = %d steps"
+              "ligament area at the end of loading (u = 1.0 mm), N = %d and 2N = %d steps"
               % (ref[1]["steps"], ref[2]["steps"]), rel, rel <= 0.125, "<= 0.125")
-        msg = ("NOTE|step refinement, L = 6 mm, at u = 0.5 mm: %d steps %.1f J/m^2 (last force "
+        msg = ("NOTE|step refinement, L = 6 mm, at u = 1.0 mm: %d steps %.1f J/m^2 (last force "
                "%.2f%% of the peak), %d steps %.1f J/m^2 (%.2f%%)"
                % (ref[1]["steps"], g1, 100 * ref[1]["frac"], ref[2]["steps"], g2,
                   100 * ref[2]["frac"]))

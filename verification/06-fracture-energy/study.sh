@@ -23,14 +23,16 @@ one() { # one NAME L DMIN DMAX U1 U2 N1 N2 TIMEOUT
   fi
 }
 # displacements: about 3x the peak displacement at the end of segment 1,
-# then to 0.5 mm, several w_f (w_ft = 75 um, w_fs = 190 um); 12 + 48 steps
-one L06 0.006 0.75e-3 1.5e-3 3.6e-5 5.0e-4 12 48 240
-one L09 0.009 1.125e-3 2.25e-3 5.4e-5 5.0e-4 12 48 240
+# then to 1.0 mm, 13 w_ft (w_ft = 75 um, w_fs = 190 um); 12 + 96 steps
+# (the first version stopped at 0.5 mm, where 8 % of the peak force is
+# still left in every cube: the force falls below 5 % at about 0.58 mm)
+one L06 0.006 0.75e-3 1.5e-3 3.6e-5 1.0e-3 12 96 240
+one L09 0.009 1.125e-3 2.25e-3 5.4e-5 1.0e-3 12 96 240
 if [ "${STUDY_QUICK:-0}" -eq 0 ]; then
-  one L13 0.0135 1.6875e-3 3.375e-3 8.1e-5 5.0e-4 12 48 240
+  one L13 0.0135 1.6875e-3 3.375e-3 8.1e-5 1.0e-3 12 96 240
   # step refinement of the 6 mm cube: the same run with 2x (the check) and
   # 4x (observed order, a note) the steps in both segments
-  one L06_2N 0.006 0.75e-3 1.5e-3 3.6e-5 5.0e-4 24 96 240
-  one L06_4N 0.006 0.75e-3 1.5e-3 3.6e-5 5.0e-4 48 192 240
+  one L06_2N 0.006 0.75e-3 1.5e-3 3.6e-5 1.0e-3 24 192 240
+  one L06_4N 0.006 0.75e-3 1.5e-3 3.6e-5 1.0e-3 48 384 240
 fi
 "$PYTHON_VTK" "$STUDY_SRC/analyse.py" "$STUDY_OUT" "$STUDY_FIGDIR" "$STUDY"
