@@ -55,7 +55,7 @@ struct ldpmp_lattice {
   int exclude_crack;
   double *facet_vw, *elem_voff, *elem_dbv, *elem_hs;
   double *facet_wst; /* committed (not extrapolated) weights */
-  double released, dt_ref, relax_p, relax_p_eval, dt_eval;
+  double released, dt_ref, relax_p, dt_eval;
   int *elem_pair;   /* per element ns*ns: index of node a in adj(b); NULL if
                        too large (then binary search) */
   size_t *elem_pair_ptr;
@@ -246,7 +246,7 @@ static void update_volumetric_weights(ldpmp_lattice *L, double dt) {
   if (!L->facet_vw) {
     return;
   }
-  double p = L->relax_p_eval;
+  double p = L->relax_p; /* of the last (converged) evaluate */
   for (size_t e = 0; e < L->elem_count; e++) {
     double *bv = L->elem_bv + 24 * e;
     const size_t *nodes = L->elem_nodes + 4 * e;
@@ -375,7 +375,7 @@ static int build_tet_elements(ldpmp_lattice *L) {
     L->facet_wst = malloc(12 * ne * sizeof(double));
     L->elem_dbv = calloc(24 * ne + 1, sizeof(double));
     L->elem_hs = calloc(ne + 1, sizeof(double));
-    L->relax_p = L->relax_p_eval = 1.0;
+    L->relax_p = 1.0;
     L->sig_prev = calloc(48 * ne + 1, sizeof(double));
     if (L->facet_vw && L->facet_wst) {
       for (size_t k = 0; k < 12 * ne; k++) {
@@ -1030,7 +1030,6 @@ int ldpmp_lattice_evaluate(ldpmp_lattice *L, const double *u, double dt,
   /* share of the pending eps_V drops (crack exclusion) this step applies */
   L->dt_eval = dt;
   L->relax_p = (L->dt_ref > 0.0 && dt < L->dt_ref) ? dt / L->dt_ref : 1.0;
-  L->relax_p_eval = L->relax_p;
   /* 1. strains (pure kinematics) */
   ldpmp_lattice_strains(L, u, L->eps_new);
   /* 2. facet updates in parallel; deterministic per facet */
