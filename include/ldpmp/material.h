@@ -108,10 +108,12 @@ void ldpmp_material_defaults(ldpmp_material *m);
 /**
  * Derive E_V, E_D, alpha, w_ft, w_fs, eps_Nc0, sigma_D0 (from T and V) and
  * validate every parameter. On failure returns LDPMP_EINPUT with a message
- * and sets *bad_key (if bad_key != NULL) to the relative key path of the
- * offending parameter, e.g. "fracture.f_s", "nu", "leonov.chain.[2].theta".
+ * and sets *bad_field (if bad_field != NULL) to the name of the offending
+ * field of ldpmp_material, e.g. "f_s", "nu", "chain" (the unit moduli
+ * together), "chain[2].theta_mu" (one unit; the string lives in a
+ * per-thread buffer until the next call).
  */
-int ldpmp_material_finalize(ldpmp_material *m, const char **bad_key);
+int ldpmp_material_finalize(ldpmp_material *m, const char **bad_field);
 
 /** Strength limit sigma_t0(omega) of Eq. 30 (Pa), omega in [0, pi/2],
  *  evaluated in the rationalised form that has no removable singularity

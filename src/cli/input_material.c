@@ -118,6 +118,52 @@ static int need(const ldpmp_input *in, const char *prefix, const char *key,
   return LDPMP_SUCCESS;
 }
 
+/* The key (relative to the material group) of a field of ldpmp_material
+ * named by ldpmp_material_finalize: the library speaks of its fields, the
+ * input vocabulary is this reader's. */
+static const struct {
+  const char *field, *key;
+} field_keys[] = {
+    {"E", "E"},
+    {"nu", "nu"},
+    {"alpha_classical", "alpha"},
+    {"split", "split"},
+    {"chain", "leonov.chain"},
+    {"E_long", "leonov.E_long"},
+    {"sigma_D0", "leonov.sigma_D0"},
+    {"temperature", "leonov.temperature"},
+    {"activation_volume", "leonov.activation_volume"},
+    {"f_t", "fracture.f_t"},
+    {"f_s", "fracture.f_s"},
+    {"G_ft", "fracture.G_ft"},
+    {"G_fs", "fracture.G_fs"},
+    {"mu0", "fracture.mu0"},
+    {"n_t", "fracture.n_t"},
+    {"friction", "fracture.friction"},
+    {"f_Nc0", "compaction.f_Nc0"},
+    {"H_c0", "compaction.H_c0"},
+    {"eps_Ncf", "compaction.eps_Ncf"}};
+
+static const char *key_of_field(const char *field, char *buf, size_t size) {
+  size_t i, unit;
+  char name[16];
+  if (field == NULL) {
+    return "";
+  }
+  /* a chain unit: chain[i].E_mu -> leonov.chain.[i].E, .theta_mu -> .theta */
+  if (sscanf(field, "chain[%zu].%15s", &unit, name) == 2) {
+    snprintf(buf, size, "leonov.chain.[%zu].%s", unit,
+             strcmp(name, "theta_mu") == 0 ? "theta" : "E");
+    return buf;
+  }
+  for (i = 0; i < sizeof field_keys / sizeof field_keys[0]; i++) {
+    if (strcmp(field, field_keys[i].field) == 0) {
+      return field_keys[i].key;
+    }
+  }
+  return "";
+}
+
 int ldpmp_cli_read_material(const ldpmp_input *in, const char *prefix,
                             ldpmp_material *m) {
   char p[256], q[256];
@@ -193,11 +239,12 @@ int ldpmp_cli_read_material(const ldpmp_input *in, const char *prefix,
 
   rc = ldpmp_material_finalize(m, &bad);
   if (rc != LDPMP_SUCCESS) {
-    char msg[512];
+    char msg[512], key[64];
     snprintf(msg, sizeof msg, "%s", ldpmp_error_message());
     /* "material.fracture.f_s" exists as a key or its parent group does */
-    return ldpmp_input_error(in, join(p, sizeof p, prefix, bad ? bad : ""), "%s",
-                             msg);
+    return ldpmp_input_error(
+        in, join(p, sizeof p, prefix, key_of_field(bad, key, sizeof key)), "%s",
+        msg);
   }
   return LDPMP_SUCCESS;
 }

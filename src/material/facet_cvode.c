@@ -1,7 +1,10 @@
-/* CVODE adapter of the facet law: the only file that includes SUNDIALS.
- * One SUNContext + CVODE memory per integrator object (= per thread),
- * re-initialised per facet step with CVodeReInit; BDF, Newton, dense
- * linear solver with the analytic Jacobian of facet.c. Status mapping:
+/* The CVODE facet integrator: the only file that includes SUNDIALS, bound
+ * through ldpmp_facet_cvode_ops. One SUNContext + CVODE memory per
+ * integrator object (= per thread), its content, re-initialised per facet
+ * step with CVodeReInit; BDF, Newton, dense linear solver with the
+ * analytic Jacobian of facet_law.c; then the return to the boundaries of
+ * facet_return.h. Steps with nothing to integrate (dt = 0, no Maxwell
+ * unit and no overstress ODE) are the explicit step. Status mapping:
  * CVODE callbacks return 0 (ok), 1 (recoverable: shift factor overflow);
  * CVODE failures become LDPMP_ENUMERIC with the flag name. */
 #include <math.h>
@@ -17,6 +20,7 @@
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include "material/facet_impl.h"
+#include "material/facet_return.h"
 
 typedef struct {
   const ldpmp_facet_integrator *w;
@@ -103,12 +107,12 @@ static void quiet_err(int code, const char *module, const char *function,
   }
 }
 
-void ldpmp_facet_cvode_destroy(ldpmp_facet_integrator *w) {
+static void cvode_destroy(ldpmp_facet_integrator *w) {
   cvode_ws *ws;
-  if (w == NULL || w->cvode == NULL) {
+  if (w == NULL || w->content == NULL) {
     return;
   }
-  ws = w->cvode;
+  ws = w->content;
   if (ws->mem != NULL) {
     CVodeFree(&ws->mem);
   }
@@ -127,21 +131,21 @@ void ldpmp_facet_cvode_destroy(ldpmp_facet_integrator *w) {
   free(ws->jac);
   free(ws->grad);
   free(ws);
-  w->cvode = NULL;
+  w->content = NULL;
 }
 
-int ldpmp_facet_cvode_create(ldpmp_facet_integrator *w) {
+static int cvode_create(ldpmp_facet_integrator *w) {
   cvode_ws *ws = calloc(1, sizeof(*ws));
   const char *what = "";
   int flag;
   if (ws == NULL) {
     return LDPMP_ERROR(LDPMP_ENOMEM, "cvode: out of memory");
   }
-  w->cvode = ws;
+  w->content = ws;
   ws->m = w->m;
   ws->w = w;
-  ws->overstress = w->overstress;
-  ws->inv_tau = w->overstress ? 1.0 / w->opt.overstress_time : 0.0;
+  ws->overstress = w->m->fracture && w->opt.overstress_time > 0.0;
+  ws->inv_tau = ws->overstress ? 1.0 / w->opt.overstress_time : 0.0;
   ws->nchain = (sunindextype)(3 * w->m->chain_count);
   ws->n = ws->nchain + (ws->overstress ? 1 : 0);
   if (ws->n == 0) {
@@ -189,16 +193,20 @@ int ldpmp_facet_cvode_create(ldpmp_facet_integrator *w) {
   }
   return LDPMP_SUCCESS;
 fail:
-  ldpmp_facet_cvode_destroy(w);
+  cvode_destroy(w);
   return LDPMP_ERROR(LDPMP_ENOMEM, "cvode: %s failed", what);
 }
 
-int ldpmp_facet_cvode_chain(ldpmp_facet_integrator *w, const ldpmp_facet_step *c,
-                            const double eps_D_old[3], const double eps_D_new[3],
-                            double dt, const ldpmp_facet_state *old,
-                            ldpmp_facet_state *s, double *Ehat, double *d_end,
-                            ldpmp_facet_stats *stats) {
-  cvode_ws *ws = w->cvode;
+/* Integrate the chain from old->sig_mu over dt into s->sig_mu (and, if
+ * d_end != NULL, the damage as the overstress ODE from old->damage); sets
+ * s->h_last, s->sig_D_eff and *Ehat (Eq. 15 at the end-of-step shift
+ * factor). */
+static int cvode_chain(ldpmp_facet_integrator *w, const ldpmp_facet_step *c,
+                       const double eps_D_old[3], const double eps_D_new[3],
+                       double dt, const ldpmp_facet_state *old,
+                       ldpmp_facet_state *s, double *Ehat, double *d_end,
+                       ldpmp_facet_stats *stats) {
+  cvode_ws *ws = w->content;
   const ldpmp_material *m = w->m;
   double *y, t = 0.0, h0, sD[3], g;
   long nst = 0, nfe = 0, nje = 0, netf = 0, ncf = 0;
@@ -305,3 +313,43 @@ int ldpmp_facet_cvode_chain(ldpmp_facet_integrator *w, const ldpmp_facet_step *c
   *Ehat = ldpmp_facet_instantaneous_modulus(m, dt, 1.0 / g);
   return LDPMP_SUCCESS;
 }
+
+static int cvode_step(ldpmp_facet_integrator *w, double length,
+                      const double eps_old[4], const double eps_new[4],
+                      double dt, const ldpmp_facet_state *old,
+                      ldpmp_facet_state *s, double sigma[4], double tangent[16],
+                      ldpmp_facet_stats *stats) {
+  const cvode_ws *ws = w->content;
+  const ldpmp_material *m = w->m;
+  ldpmp_facet_step c;
+  double eD_old[3], eD_new[3], Ehat = 0.0, d_ode = NAN;
+  int i, rc;
+  if (!(dt > 0.0) || !(m->chain_count > 0 || ws->overstress)) {
+    return ldpmp_facet_explicit_step(w, length, eps_old, eps_new, dt, old, s,
+                                     sigma, tangent, stats);
+  }
+  ldpmp_model_dev_strain(w->vd, eps_old, eD_old);
+  ldpmp_model_dev_strain(w->vd, eps_new, eD_new);
+  memcpy(s, old, w->state_bytes);
+  for (i = 0; i < 4; i++) {
+    c.eps_old[i] = eps_old[i];
+    c.rate[i] = (eps_new[i] - eps_old[i]) / dt;
+  }
+  c.length = length;
+  c.old = old;
+  c.K = ldpmp_model_step_modulus(m, old);
+  rc = cvode_chain(w, &c, eD_old, eD_new, dt, old, s, &Ehat,
+                   ws->overstress ? &d_ode : NULL, stats);
+  if (rc != LDPMP_SUCCESS) {
+    return rc;
+  }
+  return ldpmp_facet_return(w, length, eps_old, eps_new, eD_new, eD_old, old, s,
+                            Ehat, d_ode, NULL, sigma, tangent, stats);
+}
+
+const ldpmp_facet_integrator_ops ldpmp_facet_cvode_ops = {
+    .name = "cvode",
+    .create = cvode_create,
+    .destroy = cvode_destroy,
+    .step = cvode_step,
+};

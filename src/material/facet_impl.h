@@ -1,23 +1,49 @@
-/* Internal interface of the facet law (not installed). The model is written
- * once here (rate equations, shift factor, return to the boundaries); the
- * explicit integrator (facet.c) and the CVODE adapter (facet_cvode.c) both
- * call it. SI units. */
+/* Internal interface of the facet law (not installed): the integrator
+ * object and its operation table, and the model functions of facet_law.c
+ * (rate equations, shift factor, overstress) that the integrators share.
+ * The boundary functions are in facet_model.h, the return to the
+ * boundaries in facet_return.h. Files: facet.c (lifecycle, dispatch),
+ * facet_explicit.c (Eqs. 13-17), facet_cvode.c (the CVODE adapter). SI. */
 #ifndef LDPMP_FACET_IMPL_H
 #define LDPMP_FACET_IMPL_H
 
 #include "ldpmp/material.h"
+#include "material/facet_model.h"
+
+/* An integrator is bound through its operation table, as SUNDIALS binds
+ * its solvers: a content pointer owned by the integrator plus the ops
+ * below. A new integrator is one file defining one table, registered in
+ * facet.c under a new ldpmp_integrator_kind. */
+typedef struct {
+  const char *name;
+  /* allocate w->content (may be NULL: nothing to allocate); called after
+   * the shared constants of w are set */
+  int (*create)(ldpmp_facet_integrator *w);
+  /* free w->content (w->content may be NULL) */
+  void (*destroy)(ldpmp_facet_integrator *w);
+  /* one facet step, arguments checked by ldpmp_facet_advance: write every
+   * field of *s (old is never modified, s is not old), the stresses, and
+   * the tangent if tangent != NULL */
+  int (*step)(ldpmp_facet_integrator *w, double length, const double eps_old[4],
+              const double eps_new[4], double dt, const ldpmp_facet_state *old,
+              ldpmp_facet_state *s, double sigma[4], double tangent[16],
+              ldpmp_facet_stats *stats);
+} ldpmp_facet_integrator_ops;
+
+extern const ldpmp_facet_integrator_ops ldpmp_facet_explicit_ops; /* facet_explicit.c */
+extern const ldpmp_facet_integrator_ops ldpmp_facet_cvode_ops;    /* facet_cvode.c */
 
 struct ldpmp_facet_integrator {
+  const ldpmp_facet_integrator_ops *ops;
+  void *content; /* the integrator's own workspace (ops->create) */
   const ldpmp_material *m;
   ldpmp_integrator_kind kind;
   ldpmp_integrator_options opt;
-  void *cvode; /* adapter workspace (facet_cvode.c), NULL for explicit */
   double inv_E[LDPMP_CHAIN_MAX];     /* 1/E_mu */
   double inv_theta[LDPMP_CHAIN_MAX]; /* 1/theta_mu */
   double half_inv_E[LDPMP_CHAIN_MAX]; /* 0.5/E_mu */
   double inv_theta_min; /* min over the units of 1/theta_mu (0: no units) */
   size_t state_bytes; /* bytes of a state that carry information */
-  int overstress;     /* cvode + fracture + overstress_time > 0 */
   /* Constants of the material derived once at creation, so that the hot
    * path of ldpmp_facet_advance has no divisions by material constants and
    * no repeated square roots (the material must not change afterwards). */
@@ -30,18 +56,20 @@ struct ldpmp_facet_integrator {
    * and 1/(E_V + E_D) of its potential (classical split: 1, 0, 1/E_N) */
   double closure_V, closure_D, inv_E_VD;
   double sqrt_alpha;    /* sqrt(E_D/E_V) */
-  /* rationalised Eq. 30 as a function of (cos omega, sin omega) */
-  double st_num;        /* f_t (xi2^2 - 2 xi3), Pa^3 */
-  double st_2xi1sq;     /* 2 xi1^2, Pa^2 */
-  double st_xi2;        /* 2 mu0 f_t - f_s, Pa */
-  double st_xi3;        /* 2 mu0^2 f_t^2 - f_s^2, Pa^2 */
-  double st_saft;       /* sqrt(alpha) f_t, Pa */
-  double st_saftxi2;    /* sqrt(alpha) f_t xi2, Pa^2 */
+  ldpmp_model_eq30 eq30; /* constants of the rationalised Eq. 30 */
   /* elastic-domain test: sigma_t0(omega) >= strength_lo for all omega and
    * w_f(omega) >= wf_lo (Eq. 27 lies between w_ft and w_fs) */
   double strength_lo;   /* Pa, a safe lower bound of Eq. 30 on [0, pi/2] */
   double inv_wf_lo;     /* 1/min(w_ft, w_fs), 1/m */
 };
+
+/* The explicit step (facet_explicit.c); other integrators use it for
+ * steps they have nothing to integrate in (dt = 0, no unit). */
+int ldpmp_facet_explicit_step(ldpmp_facet_integrator *w, double length,
+                              const double eps_old[4], const double eps_new[4],
+                              double dt, const ldpmp_facet_state *old,
+                              ldpmp_facet_state *s, double sigma[4],
+                              double tangent[16], ldpmp_facet_stats *stats);
 
 /* 1/a_sigma(s) = sigma_D0 sinh(s/sigma_D0)/s (Eq. 12 inverted) at the
  * equivalent deviatoric stress s >= 0; *dg_over_s (may be NULL) receives
@@ -65,27 +93,6 @@ int ldpmp_facet_chain_jac(const ldpmp_material *m, double tau, const double *y,
 double ldpmp_facet_instantaneous_modulus(const ldpmp_material *m, double dt,
                                          double a);
 
-/* Deviatoric strain vector (ND, M, L) of a total strain (V, N, M, L), for
- * the split of m. */
-void ldpmp_facet_dev_strain(const ldpmp_material *m, const double eps[4],
-                            double eps_D[3]);
-
-/* Everything after the chain update: volumetric part, compaction, fracture
- * and friction boundaries, crack/creep strains, energies, tangent. s holds
- * old history and the NEW unit stresses sig_mu and their total sig_D_eff
- * (long-term unit included) on entry. Ehat = dsigma_D /
- * deps_D of the chain over the step (Eq. 15, long-term unit included).
- * d_given: NaN = solve the rate-independent return for d; otherwise the
- * damage at the step end from the overstress ODE. */
-int ldpmp_facet_finish(const ldpmp_facet_integrator *w, double length,
-                       const double eps_old[4], const double eps_new[4],
-                       const ldpmp_facet_state *old, ldpmp_facet_state *s,
-                       double Ehat, double d_given, double sigma[4],
-                       double tangent[16], ldpmp_facet_stats *stats);
-
-/* d sigma_t0 / d omega of the rationalised Eq. 30 (Pa/rad). */
-double ldpmp_facet_strength_t0_domega(const ldpmp_material *m, double omega);
-
 /* One facet step seen from inside an ODE solver: eps(tau) = eps_old +
  * rate tau for tau in [0, dt]. */
 typedef struct {
@@ -96,10 +103,6 @@ typedef struct {
   double K; /* volumetric modulus of the step */
 } ldpmp_facet_step;
 
-/* Volumetric modulus of a step from the old state (compaction unloading). */
-double ldpmp_facet_step_modulus(const ldpmp_material *m,
-                                const ldpmp_facet_state *old);
-
 /* Overstress of the fracture/friction boundary at time tau for unit
  * stresses y[0..3M-1] and damage d = y[3M]:
  *   phi = ((1-d) S - B exp(-w_max(d)/w_f)) / f_t
@@ -108,18 +111,5 @@ double ldpmp_facet_step_modulus(const ldpmp_material *m,
 double ldpmp_facet_overstress(const ldpmp_facet_integrator *w,
                               const ldpmp_facet_step *c, double tau,
                               const double *y, double *grad);
-
-/* CVODE adapter (facet_cvode.c). */
-int ldpmp_facet_cvode_create(ldpmp_facet_integrator *w);
-void ldpmp_facet_cvode_destroy(ldpmp_facet_integrator *w);
-/* Integrate the chain from old->sig_mu over dt into s->sig_mu (and, if
- * d_end != NULL, the damage as the overstress ODE from old->damage); sets
- * s->h_last, s->sig_D_eff and *Ehat (Eq. 15 at the end-of-step shift
- * factor). */
-int ldpmp_facet_cvode_chain(ldpmp_facet_integrator *w, const ldpmp_facet_step *c,
-                            const double eps_D_old[3], const double eps_D_new[3],
-                            double dt, const ldpmp_facet_state *old,
-                            ldpmp_facet_state *s, double *Ehat, double *d_end,
-                            ldpmp_facet_stats *stats);
 
 #endif

@@ -1,8 +1,10 @@
 ## src/material: build fragment (owned by the module)
 pkginclude_HEADERS += include/ldpmp/material.h
 libldpmp_la_SOURCES += src/material/material.c src/material/facet.c \
-	src/material/facet_mixed.c src/material/facet_cvode.c \
-	src/material/facet_impl.h
+	src/material/facet_law.c src/material/facet_explicit.c \
+	src/material/facet_cvode.c src/material/facet_mixed.c \
+	src/material/facet_impl.h src/material/facet_model.h \
+	src/material/facet_return.h
 
 check_PROGRAMS += tests/test_material_visco
 tests_test_material_visco_SOURCES = tests/test_material_visco.c tests/material_util.h
