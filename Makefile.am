@@ -73,6 +73,7 @@ EXTRA_DIST += tests/test_cli.sh tests/test_input_docs.sh scripts/gen-input-docs 
 include $(srcdir)/src/material/local.mk
 include $(srcdir)/src/geometry/local.mk
 include $(srcdir)/src/lattice/local.mk
+include $(srcdir)/src/driver/local.mk
 include $(srcdir)/verification/local.mk
 
 ## Directories tests leave behind (files go in CLEANFILES).

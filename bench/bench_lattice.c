@@ -40,6 +40,7 @@
 #include "ldpmp/geometry.h"
 #include "ldpmp/lattice.h"
 #include "ldpmp/solver.h"
+#include "ldpmp/driver.h"
 
 static double wall(void) {
   struct timespec ts;
@@ -135,10 +136,17 @@ static int newton_run(const ldpmp_mesh *M, const ldpmp_material *mat,
   if (!rc) {
     rc = ldpmp_solver_create(L, bc, &ld, &so, &S);
   }
+  ldpmp_driver *D = NULL;
+  if (!rc) {
+    ldpmp_driver_options dopt;
+    ldpmp_driver_options_defaults(&dopt);
+    dopt.solver = S;
+    rc = ldpmp_driver_create(&dopt, &D);
+  }
   long its = 0, steps = 0;
   for (int k = 0; k < 12 && !rc; k++) {
     ldpmp_step_info info;
-    rc = ldpmp_solver_step(S, &info);
+    rc = ldpmp_driver_step(D, &info);
     if (!rc) {
       its += info.iterations;
       steps++;
@@ -155,6 +163,7 @@ static int newton_run(const ldpmp_mesh *M, const ldpmp_material *mat,
   *it_per_step = steps ? (double)its / (double)steps : NAN;
   *factorizations = st.factorizations;
   *analyses = st.analyses;
+  ldpmp_driver_destroy(&D);
   ldpmp_solver_destroy(&S);
   ldpmp_bc_destroy(&bc);
   ldpmp_lattice_destroy(&L);

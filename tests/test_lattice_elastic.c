@@ -21,6 +21,7 @@
 #include "ldpmp/geometry.h"
 #include "ldpmp/lattice.h"
 #include "ldpmp/solver.h"
+#include "ldpmp/driver.h"
 #include "mesh_util.h"
 #include "tap.h"
 
@@ -106,9 +107,16 @@ static int measure(const ldpmp_mesh *M, const ldpmp_material *mat,
   if (!rc) {
     rc = ldpmp_solver_create(lat, bc, &ld, &so, &S);
   }
+  ldpmp_driver *D = NULL;
+  if (!rc) {
+    ldpmp_driver_options dopt;
+    ldpmp_driver_options_defaults(&dopt);
+    dopt.solver = S;
+    rc = ldpmp_driver_create(&dopt, &D);
+  }
   ldpmp_step_info info;
   if (!rc) {
-    rc = ldpmp_solver_step(S, &info);
+    rc = ldpmp_driver_step(D, &info);
   }
   if (rc) {
     printf("# %s\n", ldpmp_error_message());
@@ -137,6 +145,7 @@ static int measure(const ldpmp_mesh *M, const ldpmp_material *mat,
     *nu = -0.5 * (lat_strain[0] + lat_strain[1]) / ea;
     ldpmp_solver_reduced_size(S, NULL, nnz);
   }
+  ldpmp_driver_destroy(&D);
   ldpmp_solver_destroy(&S);
   ldpmp_bc_destroy(&bc);
   ldpmp_lattice_destroy(&lat);

@@ -20,6 +20,7 @@
 #include "ldpmp/geometry.h"
 #include "ldpmp/lattice.h"
 #include "ldpmp/solver.h"
+#include "ldpmp/driver.h"
 #include "mesh_util.h"
 #include "tap.h"
 
@@ -31,6 +32,7 @@ typedef struct {
   ldpmp_lattice *lat;
   ldpmp_bc *bc;
   ldpmp_solver *S;
+  ldpmp_driver *D;
   int top;
 } rig;
 
@@ -73,6 +75,12 @@ static int rig_create_axis(const ldpmp_mesh *M, const ldpmp_material *mat,
   if (!rc) {
     rc = ldpmp_solver_create(r->lat, r->bc, ld, so, &r->S);
   }
+  if (!rc) {
+    ldpmp_driver_options dopt;
+    ldpmp_driver_options_defaults(&dopt);
+    dopt.solver = r->S;
+    rc = ldpmp_driver_create(&dopt, &r->D);
+  }
   if (rc) {
     printf("# rig: %s\n", ldpmp_error_message());
   }
@@ -88,6 +96,7 @@ static int rig_create(const ldpmp_mesh *M, const ldpmp_material *mat,
 }
 
 static void rig_destroy(rig *r) {
+  ldpmp_driver_destroy(&r->D);
   ldpmp_solver_destroy(&r->S);
   ldpmp_bc_destroy(&r->bc);
   ldpmp_lattice_destroy(&r->lat);
@@ -133,7 +142,7 @@ int main(void) {
     double F_first = 0, F_last = 0;
     for (long k = 1; k <= n && !rc; k++) {
       ldpmp_step_info info;
-      rc = ldpmp_solver_step(r.S, &info);
+      rc = ldpmp_driver_step(r.D, &info);
       if (rc) {
         printf("# step %ld: %s\n", k, ldpmp_error_message());
         break;
@@ -191,7 +200,7 @@ int main(void) {
       Fel[q] = NAN;
       if (rig_create_axis(M, &em, &l1, &so, 0, 2, LDPMP_VOLSTRAIN_VOLUME,
                           &re) == 0 &&
-          ldpmp_solver_step(re.S, &ie) == 0) {
+          ldpmp_driver_step(re.D, &ie) == 0) {
         Fel[q] = ldpmp_solver_ext_forces(re.S)[ldpmp_bc_platen_dof(
             re.bc, re.top, 2)];
       }
@@ -232,7 +241,7 @@ int main(void) {
     double uprev = 0;
     for (long k = 1; k <= n && !rc; k++) {
       ldpmp_step_info info;
-      rc = ldpmp_solver_step(r.S, &info);
+      rc = ldpmp_driver_step(r.D, &info);
       size_t e = ldpmp_bc_platen_dof(r.bc, r.top, 2);
       double u = ldpmp_solver_ext_values(r.S)[e];
       double F = ldpmp_solver_ext_forces(r.S)[e];
@@ -316,7 +325,7 @@ int main(void) {
     ldpmp_step_info info;
     memset(&info, 0, sizeof info);
     for (long k = 1; k <= n && !rc; k++) {
-      rc = ldpmp_solver_step(r.S, &info);
+      rc = ldpmp_driver_step(r.D, &info);
       if (rc) {
         printf("# step %ld: %s\n", k, ldpmp_error_message());
         break;
@@ -406,7 +415,7 @@ int main(void) {
       int rc = rig_create(M, &mat, &ld, &o, 0, &r);
       ldpmp_step_info info;
       for (int k = 0; k < 5 && !rc; k++) {
-        rc = ldpmp_solver_step(r.S, &info);
+        rc = ldpmp_driver_step(r.D, &info);
         it[v] += info.iterations;
       }
       double F = ldpmp_solver_ext_forces(r.S)[ldpmp_bc_platen_dof(r.bc, r.top, 2)];

@@ -15,5 +15,6 @@
 #include "ldpmp/vtk.h"
 #include "ldpmp/lattice.h"
 #include "ldpmp/solver.h"
+#include "ldpmp/driver.h"
 
 #endif /* LDPMP_H */

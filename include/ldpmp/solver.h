@@ -182,19 +182,13 @@ void ldpmp_solver_options_defaults(ldpmp_solver_options *o);
 
 typedef struct ldpmp_solver ldpmp_solver;
 
-/** Per-step results. */
+/** Statistics of one Newton solve (ldpmp_solver_solve). */
 typedef struct {
-  long step;            /**< global step index (1-based) */
-  double time;          /**< s */
-  int iterations;       /**< Newton iterations of the step (all substeps) */
-  int cuts;             /**< step halvings used */
-  int factorizations;   /**< in this step */
-  double residual;      /**< final |R| (N) */
-  double external_work; /**< cumulative, J */
-  double internal_work; /**< cumulative (facet law), J */
-  double dissipated;    /**< J */
-  ldpmp_lattice_stats lattice; /**< summed over the step's evaluations */
-} ldpmp_step_info;
+  int iterations;       /**< Newton iterations */
+  int factorizations;
+  double residual;      /**< final |R| (N), set on success */
+  ldpmp_lattice_stats lattice; /**< summed over the evaluations */
+} ldpmp_solve_stats;
 
 /**
  * Create a solver on @p lat with boundary conditions @p bc and loading
@@ -208,12 +202,32 @@ int ldpmp_solver_create(ldpmp_lattice *lat, const ldpmp_bc *bc,
                         const ldpmp_solver_options *opt, ldpmp_solver **out);
 void ldpmp_solver_destroy(ldpmp_solver **s);
 
-/** Advance one global step (the next of the loading grid); on failure the
- *  committed state is the last converged one. */
-int ldpmp_solver_step(ldpmp_solver *s, ldpmp_step_info *info);
-/** Index of the last completed global step (0 at start). */
-long ldpmp_solver_current_step(const ldpmp_solver *s);
+/**
+ * Newton on the interval (@p t0, @p t1) from the committed state (at t0):
+ * the boundary values at t1, the facet laws over dt = t1 - t0. The
+ * converged state is left as the trial (ldpmp_solver_trial_values) and is
+ * committed only by ldpmp_solver_accept. @p st accumulates (+=) iterations,
+ * factorisations and lattice statistics; its residual is set on success.
+ * @return LDPMP_ECONVERGE, LDPMP_ENUMERIC or LDPMP_ESINGULAR when Newton
+ *         fails (the committed state is untouched; a smaller interval may
+ *         succeed), other codes for errors no interval can fix.
+ */
+int ldpmp_solver_solve(ldpmp_solver *s, double t0, double t1,
+                       ldpmp_solve_stats *st);
+/** Commit the trial state of the last successful solve, at time @p t1. */
+void ldpmp_solver_accept(ldpmp_solver *s, double t1);
+/** Committed time (s) and cumulative external work (J). */
 double ldpmp_solver_time(const ldpmp_solver *s);
+double ldpmp_solver_external_work(const ldpmp_solver *s);
+/** Extended DOF values of the last solve's trial state. */
+const double *ldpmp_solver_trial_values(const ldpmp_solver *s);
+/** The lattice, boundary conditions, loading and options it runs on. */
+ldpmp_lattice *ldpmp_solver_lattice(const ldpmp_solver *s);
+const ldpmp_loading *ldpmp_solver_loading(const ldpmp_solver *s);
+const ldpmp_solver_options *ldpmp_solver_get_options(const ldpmp_solver *s);
+/** Numbers of node DOFs and extended DOFs. */
+void ldpmp_solver_sizes(const ldpmp_solver *s, size_t *dofs,
+                        size_t *ext_dofs);
 
 /** Current extended DOF values (node DOFs then platen masters). */
 const double *ldpmp_solver_ext_values(const ldpmp_solver *s);
@@ -227,10 +241,13 @@ void ldpmp_solver_linear_stats(const ldpmp_solver *s, ldpmp_linsolve_stats *st);
 /** Nonzeros of the reduced matrix and its size. */
 void ldpmp_solver_reduced_size(const ldpmp_solver *s, size_t *n, size_t *nnz);
 
-/** Checkpoint: serialise / restore the complete solver + lattice state so a
- *  restarted run continues bit for bit. */
-int ldpmp_checkpoint_write(const ldpmp_solver *s, const char *path);
-int ldpmp_checkpoint_read(ldpmp_solver *s, const char *path);
+/** Committed solver state (time, work, force scale, regularisation,
+ *  active linear solver, extended values and forces, node DOFs) as bytes,
+ *  for checkpoints; the lattice's own state is saved by the lattice. */
+size_t ldpmp_solver_state_bytes(const ldpmp_solver *s);
+void ldpmp_solver_state_save(const ldpmp_solver *s, void *buf);
+/** Restore a saved state (the next solve refactorises). */
+void ldpmp_solver_state_load(ldpmp_solver *s, const void *buf);
 
 #ifdef __cplusplus
 }

@@ -18,6 +18,7 @@
 #include "cli/input_run.h"
 #include "cli/plot.h"
 #include "ldpmp/csv.h"
+#include "ldpmp/driver.h"
 #include "ldpmp/geometry.h"
 #include "ldpmp/lattice.h"
 #include "ldpmp/solver.h"
@@ -153,8 +154,13 @@ static int write_vtk(vtk_writer *w, long step, double time) {
   return LDPMP_SUCCESS;
 }
 
-/* keep the header and the first @p rows data lines of a CSV (restart) */
-static int csv_truncate(const char *path, long rows) {
+/* most extra (scheme statistics) columns of run.csv */
+#define RUN_EXTRA_MAX 16
+
+/* keep the header and the first @p rows data lines of a CSV (restart);
+   times[k] (k = 1..rows, if not NULL) is the time column (the second) of
+   data row k, printed with %.17g and so read back exactly */
+static int csv_truncate(const char *path, long rows, double *times) {
   FILE *f = fopen(path, "r");
   if (!f) {
     return LDPMP_ERROR(LDPMP_EIO, "cannot read %s for the restart", path);
@@ -171,6 +177,10 @@ static int csv_truncate(const char *path, long rows) {
   long n = 0;
   while (getline(&line, &cap, f) > 0 && n <= rows) {
     fputs(line, g);
+    if (times && n > 0) {
+      const char *c = strchr(line, ',');
+      times[n] = c ? strtod(c + 1, NULL) : NAN;
+    }
     n++;
   }
   free(line);
@@ -178,14 +188,78 @@ static int csv_truncate(const char *path, long rows) {
   if (fclose(g) != 0 || rename(tmp, path) != 0) {
     return LDPMP_ERROR(LDPMP_EIO, "cannot rewrite %s", path);
   }
+  if (n <= rows) {
+    return LDPMP_ERROR(LDPMP_EIO,
+                       "%s has %ld rows but the checkpoint is at step %ld",
+                       path, n > 0 ? n - 1 : 0, rows);
+  }
   return LDPMP_SUCCESS;
 }
 
-static int is_output_step(long step, long every, long last) {
-  if (step == 0 || step == last) {
-    return 1;
+/* the CLI's observers of the driver: CSV rows, VTK frames, progress, SIGINT */
+typedef struct {
+  vtk_writer *vw;
+  ldpmp_csv *csv;
+  size_t nch;
+  const size_t *ch_dof;
+  ldpmp_progress *prog;
+} run_observer;
+
+static int on_row(void *user, ldpmp_driver *d, const ldpmp_driver_row *r) {
+  run_observer *o = user;
+  const ldpmp_step_info *info = r->info;
+  ldpmp_solver *solver = ldpmp_driver_solver(d);
+  const double *v = ldpmp_solver_ext_values(solver);
+  const double *g = ldpmp_solver_ext_forces(solver);
+  double row[64 + RUN_EXTRA_MAX];
+  size_t q = 0;
+  row[q++] = (double)info->step;
+  row[q++] = info->time;
+  for (size_t ch = 0; ch < o->nch; ch++) {
+    row[q++] = v[o->ch_dof[ch]];
+    row[q++] = g[o->ch_dof[ch]];
   }
-  return every > 0 && step % every == 0;
+  double scale = fmax(fabs(info->external_work), fabs(info->internal_work));
+  row[q++] = info->external_work;
+  row[q++] = info->internal_work;
+  row[q++] = info->internal_work - info->dissipated;
+  row[q++] = info->dissipated;
+  row[q++] = scale > 0 ? (info->external_work - info->internal_work) / scale
+                       : 0.0;
+  row[q++] = info->iterations;
+  row[q++] = info->cuts;
+  row[q++] = info->factorizations;
+  row[q++] = info->residual;
+  row[q++] = (double)info->lattice.facet.advances;
+  row[q++] = (double)info->lattice.facet.steps;
+  row[q++] = (double)info->lattice.facet.rhs_evals;
+  row[q++] = (double)info->lattice.facet.failures;
+  row[q++] = info->lattice.facet_seconds;
+  row[q++] = info->lattice.assembly_seconds;
+  for (size_t k = 0; k < r->extra_count && k < RUN_EXTRA_MAX; k++) {
+    row[q++] = r->extra_value[k];
+  }
+  return ldpmp_csv_row(o->csv, row);
+}
+
+static int on_frame(void *user, ldpmp_driver *d, long step, double time) {
+  (void)d;
+  return write_vtk(((run_observer *)user)->vw, step, time);
+}
+
+static void on_progress(void *user, ldpmp_driver *d,
+                        const ldpmp_step_info *info) {
+  (void)d;
+  char note[128];
+  snprintf(note, sizeof note, "t = %.4g s, %d it", info->time,
+           info->iterations);
+  ldpmp_progress_update(((run_observer *)user)->prog, (double)info->step,
+                        note);
+}
+
+static int on_stop(void *user) {
+  (void)user;
+  return interrupted != 0;
 }
 
 int ldpmp_cmd_run(int argc, char **argv) {
@@ -246,6 +320,8 @@ int ldpmp_cmd_run(int argc, char **argv) {
   ldpmp_lattice *lat = NULL;
   ldpmp_bc *bc = NULL;
   ldpmp_solver *solver = NULL;
+  ldpmp_driver *driver = NULL;
+  double *times = NULL;
   ldpmp_csv *csv = NULL;
   vtk_writer vw;
   memset(&vw, 0, sizeof vw);
@@ -329,7 +405,7 @@ int ldpmp_cmd_run(int argc, char **argv) {
   const char *comp_names[6] = {"ux", "uy", "uz", "rx", "ry", "rz"};
   size_t nch = cfg.loading.channel_count;
   static char colbuf[LDPMP_CHANNEL_MAX * 2][96];
-  const char *cols[64];
+  const char *cols[64 + RUN_EXTRA_MAX];
   size_t ncol = 0;
   cols[ncol++] = "step";
   cols[ncol++] = "time";
@@ -368,42 +444,63 @@ int ldpmp_cmd_run(int argc, char **argv) {
       }
     }
   }
-  long nsteps = ldpmp_loading_step_count(&cfg.loading);
   char csv_path[1300], ck_path[1300];
   snprintf(csv_path, sizeof csv_path, "%s/run.csv", dir);
   snprintf(ck_path, sizeof ck_path, "%s/checkpoint.bin", dir);
-  if (restart) {
-    if ((rc = ldpmp_checkpoint_read(solver, ck_path)) != 0) {
+  ldpmp_driver_options dopt;
+  ldpmp_driver_options_defaults(&dopt);
+  dopt.solver = solver;
+  dopt.output_every = cfg.vtk_every;
+  dopt.checkpoint_every = cfg.checkpoint_every;
+  dopt.checkpoint_path = ck_path;
+  if ((rc = ldpmp_driver_create(&dopt, &driver)) != 0) {
+    goto fail;
+  }
+  {
+    const char *const *extra;
+    size_t nextra = ldpmp_driver_extra_columns(driver, &extra);
+    if (nextra > RUN_EXTRA_MAX) {
+      rc = LDPMP_ERROR(LDPMP_EINVAL, "run.csv: %zu scheme columns, at most %d",
+                       nextra, RUN_EXTRA_MAX);
       goto fail;
     }
-    long s0 = ldpmp_solver_current_step(solver);
+    for (size_t k = 0; k < nextra; k++) {
+      cols[ncol++] = extra[k];
+    }
+  }
+  long nsteps = ldpmp_driver_step_count(driver);
+  if (restart) {
+    if ((rc = ldpmp_driver_restart(driver, ck_path)) != 0) {
+      goto fail;
+    }
+    long s0 = ldpmp_driver_current_step(driver);
     ldpmp_log_info("restart from %s at step %ld (t = %g s)", ck_path, s0,
-                   ldpmp_solver_time(solver));
-    if ((rc = csv_truncate(csv_path, s0)) != 0 ||
+                   ldpmp_driver_time(driver));
+    times = calloc((size_t)s0 + 1, sizeof(double));
+    if (!times) {
+      rc = LDPMP_ERROR(LDPMP_ENOMEM, "out of memory");
+      goto fail;
+    }
+    if ((rc = csv_truncate(csv_path, s0, times)) != 0 ||
         (rc = ldpmp_csv_append(csv_path, ncol, &csv)) != 0) {
       goto fail;
     }
+    /* the frames written before the checkpoint, back into the series */
     for (long k = 0; k <= s0; k++) {
-      if (is_output_step(k, cfg.vtk_every, nsteps)) {
+      if (ldpmp_driver_is_output_step(driver, k)) {
         char name[64];
-        double tk = ldpmp_loading_time(&cfg.loading, k);
         snprintf(name, sizeof name, "nodes_%06ld.vtu", k);
-        if ((rc = ldpmp_pvd_add(vw.pvd_nodes, tk, 0, name)) != 0) {
+        if ((rc = ldpmp_pvd_add(vw.pvd_nodes, times[k], 0, name)) != 0) {
           goto fail;
         }
         snprintf(name, sizeof name, "facets_%06ld.vtu", k);
-        if ((rc = ldpmp_pvd_add(vw.pvd_facets, tk, 0, name)) != 0) {
+        if ((rc = ldpmp_pvd_add(vw.pvd_facets, times[k], 0, name)) != 0) {
           goto fail;
         }
       }
     }
-  } else {
-    if ((rc = ldpmp_csv_open(csv_path, cols, ncol, &csv)) != 0) {
-      goto fail;
-    }
-    if ((rc = write_vtk(&vw, 0, 0.0)) != 0) {
-      goto fail;
-    }
+  } else if ((rc = ldpmp_csv_open(csv_path, cols, ncol, &csv)) != 0) {
+    goto fail;
   }
 
   struct sigaction sa, old_sa;
@@ -413,86 +510,26 @@ int ldpmp_cmd_run(int argc, char **argv) {
   sigaction(SIGINT, &sa, &old_sa);
   interrupted = 0;
 
-  ldpmp_progress *prog = NULL;
-  ldpmp_progress_create("run", (double)nsteps, &prog);
-  int run_rc = LDPMP_SUCCESS;
-  while (ldpmp_solver_current_step(solver) < nsteps) {
-    ldpmp_step_info info;
-    run_rc = ldpmp_solver_step(solver, &info);
-    if (run_rc) {
-      break;
-    }
-    const double *v = ldpmp_solver_ext_values(solver);
-    const double *g = ldpmp_solver_ext_forces(solver);
-    double row[64];
-    size_t q = 0;
-    row[q++] = (double)info.step;
-    row[q++] = info.time;
-    for (size_t ch = 0; ch < nch; ch++) {
-      row[q++] = v[ch_dof[ch]];
-      row[q++] = g[ch_dof[ch]];
-    }
-    double scale = fmax(fabs(info.external_work), fabs(info.internal_work));
-    row[q++] = info.external_work;
-    row[q++] = info.internal_work;
-    row[q++] = info.internal_work - info.dissipated;
-    row[q++] = info.dissipated;
-    row[q++] = scale > 0 ? (info.external_work - info.internal_work) / scale
-                         : 0.0;
-    row[q++] = info.iterations;
-    row[q++] = info.cuts;
-    row[q++] = info.factorizations;
-    row[q++] = info.residual;
-    row[q++] = (double)info.lattice.facet.advances;
-    row[q++] = (double)info.lattice.facet.steps;
-    row[q++] = (double)info.lattice.facet.rhs_evals;
-    row[q++] = (double)info.lattice.facet.failures;
-    row[q++] = info.lattice.facet_seconds;
-    row[q++] = info.lattice.assembly_seconds;
-    if ((run_rc = ldpmp_csv_row(csv, row)) != 0) {
-      break;
-    }
-    int stop = interrupted || (stop_after >= 0 && info.step >= stop_after);
-    if (is_output_step(info.step, cfg.vtk_every, nsteps) || stop) {
-      if ((run_rc = write_vtk(&vw, info.step, info.time)) != 0) {
-        break;
-      }
-    }
-    if ((cfg.checkpoint_every > 0 && info.step % cfg.checkpoint_every == 0) ||
-        stop) {
-      if ((run_rc = ldpmp_checkpoint_write(solver, ck_path)) != 0) {
-        break;
-      }
-    }
-    char note[128];
-    snprintf(note, sizeof note, "t = %.4g s, %d it", info.time,
-             info.iterations);
-    ldpmp_progress_update(prog, (double)info.step, note);
-    if (stop) {
-      if (interrupted) {
-        run_rc = LDPMP_ERROR(LDPMP_EINTERRUPTED,
-                             "interrupted at step %ld (t = %g s); results and "
-                             "checkpoint written, continue with --restart",
-                             info.step, info.time);
-      }
-      break;
-    }
-  }
-  ldpmp_progress_destroy(&prog);
+  run_observer obs = {.vw = &vw, .csv = csv, .nch = nch, .ch_dof = ch_dof};
+  ldpmp_progress_create("run", (double)nsteps, &obs.prog);
+  ldpmp_driver_callbacks cb = {.user = &obs,
+                               .row = on_row,
+                               .frame = on_frame,
+                               .progress = on_progress,
+                               .stop = on_stop};
+  ldpmp_driver_set_callbacks(driver, &cb);
+  int run_rc = ldpmp_driver_run(driver, stop_after);
+  ldpmp_progress_destroy(&obs.prog);
   sigaction(SIGINT, &old_sa, NULL);
   if (run_rc) {
-    /* keep the last converged state on disk */
+    /* the driver kept the last converged state on disk */
     char msg[2048];
-    snprintf(msg, sizeof msg, "%s", ldpmp_error_message());
+    snprintf(msg, sizeof msg, "%s%s", ldpmp_error_message(),
+             run_rc == LDPMP_EINTERRUPTED ? ", continue with --restart" : "");
     int st = ldpmp_error_status();
-    long last = ldpmp_solver_current_step(solver);
-    if (run_rc != LDPMP_EINTERRUPTED) {
-      write_vtk(&vw, last, ldpmp_solver_time(solver));
-      ldpmp_checkpoint_write(solver, ck_path);
-    }
     ldpmp_error_raise(st ? st : run_rc, __FILE__, __LINE__,
-                      "%s (last converged step %ld written to %s)", msg, last,
-                      dir);
+                      "%s (last converged step %ld written to %s)", msg,
+                      ldpmp_driver_current_step(driver), dir);
     rc = run_rc;
     goto fail;
   }
@@ -501,7 +538,7 @@ int ldpmp_cmd_run(int argc, char **argv) {
   ldpmp_solver_linear_stats(solver, &lst);
   ldpmp_log_info("done: %ld steps; linear solver %s: %ld analyses, %ld "
                  "factorisations (%.3g s), %ld solves (%.3g s); results in %s",
-                 ldpmp_solver_current_step(solver),
+                 ldpmp_driver_current_step(driver),
                  ldpmp_linear_name(lst.active), lst.analyses,
                  lst.factorizations, lst.factor_seconds, lst.solves,
                  lst.solve_seconds, dir);
@@ -532,6 +569,8 @@ cleanup:
   ldpmp_pvd_destroy(&vw.pvd_nodes);
   ldpmp_pvd_destroy(&vw.pvd_facets);
   free(vw.buf);
+  free(times);
+  ldpmp_driver_destroy(&driver);
   ldpmp_solver_destroy(&solver);
   ldpmp_lattice_destroy(&lat);
   ldpmp_bc_destroy(&bc);

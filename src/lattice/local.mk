@@ -4,7 +4,6 @@ pkginclude_HEADERS += include/ldpmp/lattice.h include/ldpmp/solver.h
 libldpmp_la_SOURCES += src/lattice/lattice.c \
 	src/solver/solver.c src/solver/solver_impl.h \
 	src/solver/linsolve_suitesparse.c
-libldpmp_la_SOURCES += src/io/checkpoint.c
 ldpmp_SOURCES += src/cli/cmd_run.c src/cli/input_run.c src/cli/input_run.h
 dist_pkgdata_SCRIPTS += scripts/plot_curve.py scripts/render_cracks.py
 EXTRA_DIST += examples/tension/tension.cfg

@@ -444,7 +444,6 @@ void ldpmp_solver_destroy(ldpmp_solver **ps) {
   free(s->v_best);
   free(s->g);
   free(s->g_trial);
-  free(s->times);
   free(s);
   *ps = NULL;
 }
@@ -698,15 +697,10 @@ int ldpmp_solver_create(ldpmp_lattice *lat, const ldpmp_bc *bc,
   s->v_best = calloc(s->next + 1, sizeof(double));
   s->g = calloc(s->next + 1, sizeof(double));
   s->g_trial = calloc(s->next + 1, sizeof(double));
-  s->step_count = ldpmp_loading_step_count(ld);
-  s->times = malloc(((size_t)s->step_count + 1) * sizeof(double));
   if (!s->u || !s->f || !s->kfull || !s->kred || !s->R || !s->du || !s->v ||
-      !s->v_trial || !s->v_best || !s->g || !s->g_trial || !s->times) {
+      !s->v_trial || !s->v_best || !s->g || !s->g_trial) {
     rc = LDPMP_ERROR(LDPMP_ENOMEM, "solver: out of memory");
     goto fail;
-  }
-  for (long k = 0; k <= s->step_count; k++) {
-    s->times[k] = ldpmp_loading_time(ld, k);
   }
   rc = ldpmp_linsolve_create(s->opt.linear, s->nred, s->rcolptr, s->rrowind,
                              &s->ls);
@@ -738,8 +732,29 @@ fail:
   return rc;
 }
 
-long ldpmp_solver_current_step(const ldpmp_solver *s) { return s->step; }
 double ldpmp_solver_time(const ldpmp_solver *s) { return s->time; }
+double ldpmp_solver_external_work(const ldpmp_solver *s) {
+  return s->external_work;
+}
+const double *ldpmp_solver_trial_values(const ldpmp_solver *s) {
+  return s->v_trial;
+}
+ldpmp_lattice *ldpmp_solver_lattice(const ldpmp_solver *s) { return s->lat; }
+const ldpmp_loading *ldpmp_solver_loading(const ldpmp_solver *s) {
+  return s->ld;
+}
+const ldpmp_solver_options *ldpmp_solver_get_options(const ldpmp_solver *s) {
+  return &s->opt;
+}
+void ldpmp_solver_sizes(const ldpmp_solver *s, size_t *dofs,
+                        size_t *ext_dofs) {
+  if (dofs) {
+    *dofs = s->ndof;
+  }
+  if (ext_dofs) {
+    *ext_dofs = s->next;
+  }
+}
 const double *ldpmp_solver_ext_values(const ldpmp_solver *s) { return s->v; }
 const double *ldpmp_solver_ext_forces(const ldpmp_solver *s) { return s->g; }
 const double *ldpmp_solver_displacement(const ldpmp_solver *s) {
@@ -873,13 +888,12 @@ static int solve_interval_(ldpmp_solver *s, double t0, double t1,
                            int *iterations, int *factorizations,
                            double *res_out, ldpmp_lattice_stats *acc);
 
-static int solve_interval(ldpmp_solver *s, double t0, double t1,
-                          int *iterations, int *factorizations,
-                          double *res_out, ldpmp_lattice_stats *acc) {
+int ldpmp_solver_solve(ldpmp_solver *s, double t0, double t1,
+                       ldpmp_solve_stats *st) {
   int numerical = ldpmp_lattice_set_numerical_tangent(s->lat, 1);
   ldpmp_lattice_set_numerical_tangent(s->lat, numerical);
-  int rc = solve_interval_(s, t0, t1, iterations, factorizations, res_out,
-                           acc);
+  int rc = solve_interval_(s, t0, t1, &st->iterations, &st->factorizations,
+                           &st->residual, &st->lattice);
   ldpmp_lattice_set_numerical_tangent(s->lat, numerical);
   return rc;
 }
@@ -1004,7 +1018,7 @@ static int solve_interval_(ldpmp_solver *s, double t0, double t1,
                          s->force_floor);
 }
 
-static void accept(ldpmp_solver *s, double t1) {
+void ldpmp_solver_accept(ldpmp_solver *s, double t1) {
   /* external work: trapezoid of generalised forces times increments */
   double dw = 0.0;
   for (size_t e = 0; e < s->next; e++) {
@@ -1022,56 +1036,49 @@ static void accept(ldpmp_solver *s, double t1) {
   s->time = t1;
 }
 
-int ldpmp_solver_step(ldpmp_solver *s, ldpmp_step_info *info) {
-  if (s->step >= s->step_count) {
-    return LDPMP_ERROR(LDPMP_EINVAL, "solver: loading history finished");
-  }
-  ldpmp_step_info inf;
-  memset(&inf, 0, sizeof inf);
-  double T0 = s->times[s->step], T1 = s->times[s->step + 1];
-  double t = T0, h = T1 - T0;
-  int depth = 0;
-  while (t < T1) {
-    double t1 = (t + h >= T1 - 1e-12 * (T1 - T0)) ? T1 : t + h;
-    double res = 0.0;
-    int rc = solve_interval(s, t, t1, &inf.iterations, &inf.factorizations,
-                            &res, &inf.lattice);
-    if (rc == LDPMP_SUCCESS) {
-      accept(s, t1);
-      inf.residual = res;
-      t = t1;
-      if (depth > 0 && inf.cuts > 0) {
-        /* keep the cut step size; grow back gently */
-        h *= 1.5;
-      }
-      continue;
-    }
-    if (rc != LDPMP_ECONVERGE && rc != LDPMP_ENUMERIC &&
-        rc != LDPMP_ESINGULAR) {
-      return rc;
-    }
-    if (inf.cuts >= s->opt.max_cuts) {
-      char msg[1024];
-      snprintf(msg, sizeof msg, "%s", ldpmp_error_message());
-      return LDPMP_ERROR(rc,
-                         "step %ld (t = %g .. %g s): no convergence after %d "
-                         "step cuts; last error: %s",
-                         s->step + 1, T0, T1, inf.cuts, msg);
-    }
-    ldpmp_log_debug("step %ld: cutting the step at t = %g s (%s)",
-                    s->step + 1, t, ldpmp_error_message());
-    inf.cuts++;
-    depth++;
-    h = 0.5 * (t1 - t);
-  }
-  s->step++;
-  s->time = T1;
-  inf.step = s->step;
-  inf.time = T1;
-  inf.external_work = s->external_work;
-  ldpmp_lattice_energies(s->lat, &inf.internal_work, &inf.dissipated);
-  if (info) {
-    *info = inf;
-  }
-  return LDPMP_SUCCESS;
+/* Checkpoint state, packed: time, external work, regularisation, largest
+   force scale (doubles), the active linear solver (int32), then v, g (next
+   doubles each) and u (ndof doubles). */
+size_t ldpmp_solver_state_bytes(const ldpmp_solver *s) {
+  return 4 * sizeof(double) + sizeof(int32_t) +
+         (2 * s->next + s->ndof) * sizeof(double);
+}
+
+void ldpmp_solver_state_save(const ldpmp_solver *s, void *buf) {
+  unsigned char *p = buf;
+  ldpmp_linsolve_stats st;
+  ldpmp_linsolve_get_stats(s->ls, &st);
+  int32_t active = (int32_t)st.active;
+  const double head[4] = {s->time, s->external_work, s->regularisation,
+                          s->force_scale_max};
+  memcpy(p, head, sizeof head);
+  p += sizeof head;
+  memcpy(p, &active, sizeof active);
+  p += sizeof active;
+  memcpy(p, s->v, s->next * sizeof(double));
+  p += s->next * sizeof(double);
+  memcpy(p, s->g, s->next * sizeof(double));
+  p += s->next * sizeof(double);
+  memcpy(p, s->u, s->ndof * sizeof(double));
+}
+
+void ldpmp_solver_state_load(ldpmp_solver *s, const void *buf) {
+  const unsigned char *p = buf;
+  double head[4];
+  int32_t active;
+  memcpy(head, p, sizeof head);
+  p += sizeof head;
+  memcpy(&active, p, sizeof active);
+  p += sizeof active;
+  memcpy(s->v, p, s->next * sizeof(double));
+  p += s->next * sizeof(double);
+  memcpy(s->g, p, s->next * sizeof(double));
+  p += s->next * sizeof(double);
+  memcpy(s->u, p, s->ndof * sizeof(double));
+  s->time = head[0];
+  s->external_work = head[1];
+  s->regularisation = head[2];
+  s->force_scale_max = head[3];
+  s->have_factor = 0;
+  ldpmp_linsolve_set_active(s->ls, (ldpmp_linear_kind)active);
 }

@@ -56,10 +56,7 @@ struct ldpmp_solver {
   double *v, *v_trial, *v_best; /* extended values committed / trial */
   double *g, *g_trial;          /* generalised forces */
   double force_floor;
-  /* time */
-  long step, step_count;
-  double *times;
-  double time;
+  double time; /* committed */
   double external_work;
 };
 

@@ -1,0 +1,5 @@
+## src/driver: build fragment (owned by the module): the run driver, its
+## time-stepping schemes and restart checkpoints.
+pkginclude_HEADERS += include/ldpmp/driver.h
+libldpmp_la_SOURCES += src/driver/driver.c src/driver/driver_impl.h \
+	src/driver/scheme_grid.c src/driver/checkpoint.c
