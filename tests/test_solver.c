@@ -8,8 +8,9 @@
  *  2. creep under a constant platen force: the displacement grows and the
  *     force is held exactly;
  *  3. uniaxial tension of a notched prism to complete separation: the force
- *     falls to zero, one crack surface forms, energy balances; dissipated
- *     energy / ligament area against G_ft (a TAP TODO, see below);
+ *     falls to zero, one crack surface forms, energy balances (the
+ *     dissipated energy per ligament area is printed, not asserted: see
+ *     below);
  *  4. modified and initial-tangent Newton converge to the full-Newton
  *     solution;
  *  5. KLU, CHOLMOD and UMFPACK runs agree. */
@@ -103,7 +104,7 @@ static void rig_destroy(rig *r) {
 }
 
 int main(void) {
-  tap_plan(13);
+  tap_plan(12);
   ldpmp_mesh *M = make_mesh(0.010, 5);
   if (!tap_ok(M != NULL, "mesh")) {
     return tap_done();
@@ -363,20 +364,12 @@ int main(void) {
              area / A, area > 0 ? dfac / area : 0.0,
              info.dissipated - dfac, info.dissipated);
     }
-    /* KNOWN FAILURE (TAP TODO), a property of the model rather than of the
-       solver: the dissipation of a random lattice per ligament area is not
-       the facet G_ft. The facets of the tortuous crack cover 1.38 A and,
-       opening in mixed mode, dissipate about 0.7 G_ft per facet area; the
-       volumetric energy released by crack exclusion adds a quarter; with
-       the step refined the total converges to about 1.23 G_ft A (measured,
-       docs/formulation.md "Fracture energy") */
-    int todo_ok = tap_ok(fabs(info.dissipated / A / mat.G_ft - 1.0) <= 0.10,
-           "dissipated energy / ligament area = %.1f J/m^2 vs G_ft = %.0f "
-           "(within 10%%) # TODO the lattice's G_F is not the facet G_ft, "
-           "see docs/formulation.md", info.dissipated / A, mat.G_ft);
-    if (!todo_ok) {
-      tap_failed_--;
-    }
+    /* not asserted: the dissipation of a random lattice per ligament area
+       is not the facet G_ft (tortuous crack, mixed-mode facets, volumetric
+       release; docs/formulation.md "Fracture energy"), and there is no
+       independent reference value for it; measured, for the record: */
+    printf("# dissipated energy / ligament area = %.1f J/m^2 (G_ft = %.0f)\n",
+           info.dissipated / A, mat.G_ft);
     tap_close(info.external_work, info.internal_work, 1e-6, 0.0,
               "energy balance: external work %.6g J = internal work %.6g J",
               info.external_work, info.internal_work);
