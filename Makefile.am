@@ -15,21 +15,17 @@ AM_CFLAGS = $(LDPMP_WARN_CFLAGS) $(OPENMP_CFLAGS)
 AM_LDFLAGS = $(OPENMP_CFLAGS)
 
 lib_LTLIBRARIES = libldpmp.la
-libldpmp_la_SOURCES = \
-	src/core/error.c src/core/log.c src/core/progress.c src/core/vec3.c \
-	src/core/rng.c src/core/version.c \
-	src/io/input.c src/io/csv.c
+libldpmp_la_SOURCES =
 libldpmp_la_LIBADD = $(LDPMP_DEPS_LIBS)
 libldpmp_la_LDFLAGS = -version-info $(LDPMP_LT_VERSION)
 
-pkginclude_HEADERS = include/ldpmp/ldpmp.h include/ldpmp/core.h \
-	include/ldpmp/input.h include/ldpmp/mesh.h include/ldpmp/csv.h
+pkginclude_HEADERS =
 
 pkgconfigdir = $(libdir)/pkgconfig
 pkgconfig_DATA = ldpmp.pc
 
 bin_PROGRAMS = ldpmp
-ldpmp_SOURCES = src/cli/main.c src/cli/commands.h src/cli/plot.c src/cli/plot.h
+ldpmp_SOURCES =
 ldpmp_LDADD = libldpmp.la $(LDPMP_DEPS_LIBS)
 
 dist_pkgdata_SCRIPTS =
@@ -59,21 +55,14 @@ AM_TESTS_ENVIRONMENT = \
 	top_builddir='$(abs_top_builddir)'; export top_builddir; \
 	LDPMP_SCRIPTDIR='$(abs_top_srcdir)/scripts'; export LDPMP_SCRIPTDIR;
 
-check_PROGRAMS += tests/test_core tests/test_input tests/test_fuzz_replay
-tests_test_core_SOURCES = tests/test_core.c
-tests_test_core_LDADD = libldpmp.la $(LDPMP_DEPS_LIBS)
-tests_test_input_SOURCES = tests/test_input.c
-tests_test_input_LDADD = libldpmp.la $(LDPMP_DEPS_LIBS)
-tests_test_fuzz_replay_SOURCES = tests/fuzz/replay.c tests/fuzz/fuzz_input.c
-tests_test_fuzz_replay_LDADD = libldpmp.la $(LDPMP_DEPS_LIBS)
-TESTS += tests/test_core tests/test_input tests/test_fuzz_replay tests/test_cli.sh \
-	tests/test_input_docs.sh
-EXTRA_DIST += tests/test_cli.sh tests/test_input_docs.sh scripts/gen-input-docs scripts/build
-
-include $(srcdir)/src/material/local.mk
+include $(srcdir)/src/core/local.mk
+include $(srcdir)/src/io/local.mk
 include $(srcdir)/src/geometry/local.mk
+include $(srcdir)/src/material/local.mk
 include $(srcdir)/src/lattice/local.mk
+include $(srcdir)/src/solver/local.mk
 include $(srcdir)/src/driver/local.mk
+include $(srcdir)/src/cli/local.mk
 include $(srcdir)/verification/local.mk
 
 ## Directories tests leave behind (files go in CLEANFILES).

@@ -225,7 +225,8 @@ static int system_build(double edge, const ldpmp_material *mat,
   ldpmp_lattice_stats ls;
   int reps = 3;
   for (int r = 0; r < reps; r++) {
-    ldpmp_lattice_evaluate(y->L, u, 0.0, f, y->kv, &ls);
+    ldpmp_lattice_evaluate(y->L, u, 0.0, LDPMP_TANGENT_DIFFERENCED,
+                           f, y->kv, &ls);
     y->tf += ls.facet_seconds / reps;
     y->ta += ls.assembly_seconds / reps;
   }

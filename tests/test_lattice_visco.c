@@ -157,7 +157,8 @@ static double run_case(const ldpmp_mesh *M, const ldpmp_material *mat,
     s0 = s1;
     eo[1] = en[1];
     affine(M, H, f, u);
-    rc = ldpmp_lattice_evaluate(L, u, dt, fint, NULL, NULL);
+    rc = ldpmp_lattice_evaluate(L, u, dt, LDPMP_TANGENT_DIFFERENCED,
+                                fint, NULL, NULL);
     if (rc) {
       printf("# lattice, step %d: %s\n", n, ldpmp_error_message());
       break;

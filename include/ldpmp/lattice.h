@@ -64,11 +64,6 @@ typedef struct {
   ldpmp_integrator_kind integrator; /**< facet integrator, default explicit */
   ldpmp_integrator_options integrator_options;
   int threads; /**< OpenMP threads for the facet loop; 0 = runtime default */
-  /** nonzero: on facets with damage > 0 replace the facet law's (secant)
-   *  tangent by forward differences of ldpmp_facet_advance (4 extra
-   *  advances per such facet; non-symmetric; restores fast Newton
-   *  convergence past the peak). Default 1. */
-  int numerical_tangent;
   /** nonzero (default): with the TET option and fracture on, the crack
    *  opening is kept out of eps_V. Each facet's normal strain increment
    *  enters Eq. 4 weighted by its committed share that is not crack
@@ -124,22 +119,30 @@ typedef struct {
   double assembly_seconds; /**< wall time of residual + tangent assembly */
 } ldpmp_lattice_stats;
 
+/** Facet tangent wanted from an evaluation. */
+typedef enum {
+  LDPMP_TANGENT_LAW = 0,        /**< the facet law's own (secant) tangent */
+  LDPMP_TANGENT_DIFFERENCED = 1 /**< on facets with damage > 0, forward
+                                     differences of ldpmp_facet_advance (4
+                                     extra advances per such facet,
+                                     non-symmetric; fast Newton past the
+                                     peak); the law's tangent elsewhere */
+} ldpmp_tangent_kind;
+
 /**
  * Trial evaluation at displacement @p u (the converged state is u_old, set by
  * the last ldpmp_lattice_commit, time step @p dt in s): every facet is
  * advanced from its committed state (never modified here) with strains
  * linear in time; the internal force vector f_int (dof_count, N and N m) and,
  * if @p kvalues is not NULL, the tangent values in the lattice pattern
- * (nnz doubles) are assembled.
+ * (nnz doubles) are assembled, with the facet tangent @p tangent. (With
+ * LDPMP_TANGENT_DIFFERENCED the damaged facets are differenced even when
+ * @p kvalues is NULL; the facet statistics count those advances.)
  * @return LDPMP_SUCCESS or LDPMP_ENUMERIC (message names facet and problem).
  */
 int ldpmp_lattice_evaluate(ldpmp_lattice *lat, const double *u, double dt,
-                           double *f_int, double *kvalues,
-                           ldpmp_lattice_stats *stats);
-
-/** Switch the numerical tangent on damaged facets on (1) or off (0);
- *  returns the previous setting. */
-int ldpmp_lattice_set_numerical_tangent(ldpmp_lattice *lat, int on);
+                           ldpmp_tangent_kind tangent, double *f_int,
+                           double *kvalues, ldpmp_lattice_stats *stats);
 
 /** Accept the last trial evaluation as the converged state at u. */
 void ldpmp_lattice_commit(ldpmp_lattice *lat, const double *u);

@@ -176,6 +176,10 @@ typedef struct {
   int max_iterations;  /**< per (sub)step */
   int max_cuts;        /**< halvings of a step before giving up */
   int line_search;     /**< nonzero: backtracking on |R| */
+  /** tangent of the first max_iterations/2 iterations of a solve (then
+   *  the facet law's, which does not stall at kinks of the law: onset,
+   *  unloading); default LDPMP_TANGENT_DIFFERENCED */
+  ldpmp_tangent_kind tangent;
 } ldpmp_solver_options;
 
 void ldpmp_solver_options_defaults(ldpmp_solver_options *o);

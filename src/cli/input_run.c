@@ -245,7 +245,9 @@ int ldpmp_cli_read_run(const ldpmp_input *in, ldpmp_run_config *cfg) {
   lo->volstrain =
       (ldpmp_volstrain_kind)ldpmp_input_enum(in, "solver.volumetric_strain");
   lo->threads = (int)ldpmp_input_int(in, "solver.threads");
-  lo->numerical_tangent = ldpmp_input_enum(in, "solver.tangent") == 0;
+  so->tangent = ldpmp_input_enum(in, "solver.tangent") == 0
+                    ? LDPMP_TANGENT_DIFFERENCED
+                    : LDPMP_TANGENT_LAW;
   lo->exclude_crack = ldpmp_input_bool(in, "solver.exclude_crack_opening");
   const char *name = ldpmp_input_string(in, "output.name");
   if (!name[0] || strchr(name, '/') || strlen(name) >= sizeof cfg->name) {

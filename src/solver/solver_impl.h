@@ -6,6 +6,9 @@
 
 #define LDPMP_DOF_SLAVE 3 /* internal kind of a node DOF tied to a platen */
 
+/* "ux" .. "rz": names of the 6 DOF components in messages (bc.c) */
+extern const char *const solver_component_name[6];
+
 typedef struct {
   double x[3];        /* master position (m) */
   ldpmp_contact contact;

@@ -1,0 +1,19 @@
+## src/cli: build fragment (owned by the module): the ldpmp program (one
+## file per command; `ldpmp facet` is listed in src/material/local.mk,
+## `ldpmp verify` in verification/local.mk), its plot scripts, examples and
+## command-line tests.
+ldpmp_SOURCES += src/cli/main.c src/cli/commands.h src/cli/plot.c \
+	src/cli/plot.h src/cli/cmd_mesh.c src/cli/input_geometry.c \
+	src/cli/input_geometry.h src/cli/cmd_run.c src/cli/input_run.c \
+	src/cli/input_run.h
+dist_pkgdata_SCRIPTS += scripts/plot_psd.py scripts/plot_curve.py \
+	scripts/render_cracks.py
+TESTS += tests/test_cli.sh tests/test_input_docs.sh tests/test_vtk_mesh.py \
+	tests/test_run.sh tests/test_facet_examples.sh
+EXTRA_DIST += tests/test_cli.sh tests/test_input_docs.sh \
+	scripts/gen-input-docs scripts/build tests/test_vtk_mesh.py \
+	tests/test_run.sh tests/test_facet_examples.sh examples/mesh/box.cfg examples/mesh/cylinder.cfg \
+	examples/mesh/notched_beam.cfg examples/tension/tension.cfg \
+	examples/compression/compression.cfg examples/biaxial/biaxial.cfg \
+	examples/bending/bending.cfg examples/creep/creep.cfg \
+	examples/relaxation/relaxation.cfg

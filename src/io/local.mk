@@ -1,0 +1,12 @@
+## src/io: build fragment (owned by the module): input files (libconfig
+## adapter and schema), CSV, VTK XML and .pvd writers; their tests and the
+## input fuzz harness.
+pkginclude_HEADERS += include/ldpmp/input.h include/ldpmp/csv.h \
+	include/ldpmp/vtk.h
+libldpmp_la_SOURCES += src/io/input.c src/io/csv.c src/io/vtk.c
+check_PROGRAMS += tests/test_input tests/test_fuzz_replay
+tests_test_input_SOURCES = tests/test_input.c
+tests_test_input_LDADD = libldpmp.la $(LDPMP_DEPS_LIBS)
+tests_test_fuzz_replay_SOURCES = tests/fuzz/replay.c tests/fuzz/fuzz_input.c
+tests_test_fuzz_replay_LDADD = libldpmp.la $(LDPMP_DEPS_LIBS)
+TESTS += tests/test_input tests/test_fuzz_replay

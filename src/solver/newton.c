@@ -1,0 +1,267 @@
+/**
+ * @file newton.c
+ * @brief Newton on one time interval from the committed state: boundary
+ *        values at the interval's end, residual and tangent through the
+ *        lattice (with the requested facet tangent), reduced factorisation,
+ *        line search on |R|, full / modified / initial-tangent variants;
+ *        and the commit of a converged trial. SI units.
+ */
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "solver/solver_impl.h"
+
+/* u = T v */
+static void expand(const ldpmp_solver *s, const double *v, double *u) {
+  for (size_t d = 0; d < s->ndof; d++) {
+    double x = 0.0;
+    for (size_t a = s->dep_ptr[d]; a < s->dep_ptr[d + 1]; a++) {
+      x += s->dep_coef[a] * v[s->dep_ext[a]];
+    }
+    u[d] = x;
+  }
+}
+
+/* g = T^T f */
+static void contract(const ldpmp_solver *s, const double *f, double *g) {
+  memset(g, 0, s->next * sizeof(double));
+  for (size_t d = 0; d < s->ndof; d++) {
+    for (size_t a = s->dep_ptr[d]; a < s->dep_ptr[d + 1]; a++) {
+      g[s->dep_ext[a]] += s->dep_coef[a] * f[d];
+    }
+  }
+}
+
+static void set_prescribed(const ldpmp_solver *s, double t, double *v,
+                           double *fext_scale_time) {
+  (void)fext_scale_time;
+  for (size_t e = 0; e < s->next; e++) {
+    if (s->bc->kind[e] == LDPMP_DOF_PRESCRIBED) {
+      int ch = s->bc->channel[e];
+      v[e] = ch >= 0 ? s->bc->scale[e] *
+                           ldpmp_loading_value(s->ld, (size_t)ch, t)
+                     : 0.0;
+    }
+  }
+}
+
+static double external_force(const ldpmp_solver *s, size_t e, double t) {
+  if (s->bc->kind[e] != LDPMP_DOF_FORCE || s->bc->channel[e] < 0) {
+    return 0.0;
+  }
+  return s->bc->scale[e] *
+         ldpmp_loading_value(s->ld, (size_t)s->bc->channel[e], t);
+}
+
+/* evaluate at v_trial: f, g_trial, R; returns |R| and the force scale */
+static int eval_residual(ldpmp_solver *s, double t1, double dt,
+                         ldpmp_tangent_kind tangent, int want_k,
+                         double *rnorm, double *fscale,
+                         ldpmp_lattice_stats *acc) {
+  ldpmp_lattice_stats ls;
+  expand(s, s->v_trial, s->u);
+  int rc = ldpmp_lattice_evaluate(s->lat, s->u, dt, tangent, s->f,
+                                  want_k ? s->kfull : NULL, &ls);
+  if (acc) {
+    acc->facet.advances += ls.facet.advances;
+    acc->facet.steps += ls.facet.steps;
+    acc->facet.rhs_evals += ls.facet.rhs_evals;
+    acc->facet.jac_evals += ls.facet.jac_evals;
+    acc->facet.failures += ls.facet.failures;
+    acc->facet.damage_solves += ls.facet.damage_solves;
+    acc->facet_seconds += ls.facet_seconds;
+    acc->assembly_seconds += ls.assembly_seconds;
+  }
+  if (rc) {
+    return rc;
+  }
+  contract(s, s->f, s->g_trial);
+  double r2 = 0.0, f2 = 0.0;
+  for (size_t r = 0; r < s->nred; r++) {
+    size_t e = (size_t)s->red_ext[r];
+    double fe = external_force(s, e, t1);
+    s->R[r] = fe - s->g_trial[e];
+    r2 += s->R[r] * s->R[r];
+    f2 += fe * fe;
+  }
+  for (size_t e = 0; e < s->next; e++) {
+    if (s->bc->kind[e] == LDPMP_DOF_PRESCRIBED) {
+      f2 += s->g_trial[e] * s->g_trial[e];
+    }
+  }
+  *rnorm = sqrt(r2);
+  *fscale = sqrt(f2);
+  if (!isfinite(*rnorm)) {
+    return LDPMP_ERROR(LDPMP_ENUMERIC, "non-finite residual");
+  }
+  return LDPMP_SUCCESS;
+}
+
+static int factorize(ldpmp_solver *s) {
+  memset(s->kred, 0, s->rnnz * sizeof(double));
+  for (size_t q = 0; q < s->nscatter; q++) {
+    s->kred[s->sc_red[q]] += s->sc_coef[q] * s->kfull[s->sc_full[q]];
+  }
+  if (s->regularisation == 0.0) {
+    double dm = 0.0;
+    for (size_t r = 0; r < s->nred; r++) {
+      dm += fabs(s->kred[s->rdiag[r]]) / (double)s->nred;
+    }
+    /* tiny diagonal shift (tangent only): keeps fully separated fragments
+       from making the matrix singular; the residual is unchanged */
+    s->regularisation = 1e-10 * dm;
+  }
+  for (size_t r = 0; r < s->nred; r++) {
+    s->kred[s->rdiag[r]] += s->regularisation;
+  }
+  int rc = ldpmp_linsolve_factor(s->ls, s->kred);
+  if (rc == LDPMP_SUCCESS) {
+    s->have_factor = 1;
+  }
+  return rc;
+}
+
+/* Newton on the interval (t0, t1) from the committed state. */
+int ldpmp_solver_solve(ldpmp_solver *s, double t0, double t1,
+                       ldpmp_solve_stats *st) {
+  int *iterations = &st->iterations, *factorizations = &st->factorizations;
+  double *res_out = &st->residual;
+  ldpmp_lattice_stats *acc = &st->lattice;
+  double dt = t1 - t0;
+  memcpy(s->v_trial, s->v, s->next * sizeof(double));
+  set_prescribed(s, t1, s->v_trial, NULL);
+  int full = s->opt.newton == LDPMP_NEWTON_FULL;
+  int need_k = full || s->opt.newton == LDPMP_NEWTON_MODIFIED ||
+               !s->have_factor;
+  /* the tangent requested from each evaluation: the configured one, then
+     the facet law's for the second half of the iterations */
+  ldpmp_tangent_kind tangent = s->opt.tangent;
+  double rn, fs;
+  int rc = eval_residual(s, t1, dt, tangent, need_k, &rn, &fs, acc);
+  if (rc) {
+    return rc;
+  }
+  double prev_rn = rn;
+  double energy = INFINITY, energy0 = 0.0;
+  for (int it = 0; it < s->opt.max_iterations; it++) {
+    if (tangent != LDPMP_TANGENT_LAW && it == s->opt.max_iterations / 2) {
+      /* the consistent (differenced) tangent stalls at kinks of the facet
+         law (onset, unloading): finish with the secant tangent */
+      tangent = LDPMP_TANGENT_LAW;
+      need_k = 1;
+      rc = eval_residual(s, t1, dt, tangent, 1, &rn, &fs, acc);
+      if (rc) {
+        return rc;
+      }
+      ldpmp_log_debug("t = %g s: switching to the secant tangent after %d "
+                      "iterations", t1, it);
+    }
+    double tol = s->opt.rtol_force * fmax(fs, s->force_scale_max) +
+                 s->force_floor;
+    if (it > 0 && rn <= tol) {
+      /* residual criterion only: an increment norm is useless once
+         fragments are loose (their increments are arbitrary and carry no
+         force); the energy norm |du . R| is logged for diagnosis */
+      ldpmp_log_debug("t = %g s: converged in %d iterations, |R| = %.3e N, "
+                      "|du.R| = %.3e of %.3e", t1, it, rn, energy, energy0);
+      *res_out = rn;
+      *iterations += it;
+      s->force_scale_trial = fs;
+      return LDPMP_SUCCESS;
+    }
+    if (it == 0 && rn <= 1e-3 * (s->opt.rtol_force *
+                                     fmax(fs, s->force_scale_max) +
+                                 s->force_floor)) {
+      *res_out = rn;
+      s->force_scale_trial = fs;
+      return LDPMP_SUCCESS;
+    }
+    /* factor if this iteration's tangent is wanted */
+    int refactor = full || (it == 0 && s->opt.newton == LDPMP_NEWTON_MODIFIED) ||
+                   !s->have_factor ||
+                   (s->opt.newton == LDPMP_NEWTON_INITIAL && it > 0 &&
+                    rn > 0.7 * prev_rn && need_k);
+    if (refactor) {
+      rc = factorize(s);
+      (*factorizations)++;
+      if (rc) {
+        return rc;
+      }
+    }
+    rc = ldpmp_linsolve_solve(s->ls, s->R, s->du);
+    if (rc) {
+      return rc;
+    }
+    energy = 0.0;
+    for (size_t r = 0; r < s->nred; r++) {
+      energy += s->du[r] * s->R[r];
+    }
+    energy = fabs(energy);
+    if (it == 0 || energy0 == 0.0) {
+      energy0 = energy;
+    }
+    /* line search on |R| */
+    memcpy(s->v_best, s->v_trial, s->next * sizeof(double));
+    double alpha = 1.0, r0 = rn;
+    prev_rn = rn;
+    int next_k = full || s->opt.newton == LDPMP_NEWTON_INITIAL;
+    for (int ls = 0; ls < (s->opt.line_search ? 5 : 1); ls++) {
+      for (size_t r = 0; r < s->nred; r++) {
+        size_t e = (size_t)s->red_ext[r];
+        s->v_trial[e] = s->v_best[e] + alpha * s->du[r];
+      }
+      rc = eval_residual(s, t1, dt, tangent, next_k, &rn, &fs, acc);
+      if (rc == LDPMP_SUCCESS && rn <= (1.0 - 1e-4 * alpha) * r0) {
+        break;
+      }
+      if (rc && rc != LDPMP_ENUMERIC) {
+        return rc;
+      }
+      if (ls == (s->opt.line_search ? 4 : 0)) {
+        if (rc) {
+          return rc;
+        }
+        break; /* accept the last (smallest) step */
+      }
+      alpha *= 0.5;
+    }
+    need_k = next_k;
+    if (s->opt.newton == LDPMP_NEWTON_INITIAL) {
+      need_k = 1;
+    }
+    if (alpha < 1.0) {
+      for (size_t r = 0; r < s->nred; r++) {
+        s->du[r] *= alpha;
+      }
+    }
+  }
+  *iterations += s->opt.max_iterations;
+  return LDPMP_ERROR(LDPMP_ECONVERGE,
+                     "Newton did not converge in %d iterations on t = %g .. "
+                     "%g s (|R| = %.3e N, tolerance %.3e N)",
+                     s->opt.max_iterations, t0, t1, rn,
+                     s->opt.rtol_force * fmax(fs, s->force_scale_max) +
+                         s->force_floor);
+}
+
+void ldpmp_solver_accept(ldpmp_solver *s, double t1) {
+  /* external work: trapezoid of generalised forces times increments */
+  double dw = 0.0;
+  for (size_t e = 0; e < s->next; e++) {
+    int k = s->bc->kind[e];
+    if (k == LDPMP_DOF_SLAVE) {
+      continue;
+    }
+    dw += 0.5 * (s->g[e] + s->g_trial[e]) * (s->v_trial[e] - s->v[e]);
+  }
+  s->external_work += dw;
+  s->force_scale_max = fmax(s->force_scale_max, s->force_scale_trial);
+  memcpy(s->v, s->v_trial, s->next * sizeof(double));
+  memcpy(s->g, s->g_trial, s->next * sizeof(double));
+  ldpmp_lattice_commit(s->lat, s->u);
+  s->time = t1;
+}
+
