@@ -12,7 +12,8 @@ verify_drivers = \
 	verification/02-eyring-work-precision/driver \
 	verification/03-long-term-creep/driver \
 	verification/05-strength-envelope/driver \
-	verification/07-compaction/driver
+	verification/07-compaction/driver \
+	verification/09-snapback/driver
 
 # Built by `make` too (small programs) so that a broken driver is noticed
 # at once; never installed.
@@ -35,6 +36,10 @@ verification_05_strength_envelope_driver_LDADD = libldpmp.la $(LDPMP_DEPS_LIBS)
 verification_07_compaction_driver_SOURCES = \
 	verification/07-compaction/driver.c verification/common/vcommon.h
 verification_07_compaction_driver_LDADD = libldpmp.la $(LDPMP_DEPS_LIBS)
+verification_09_snapback_driver_SOURCES = \
+	verification/09-snapback/driver.c verification/common/vcommon.h \
+	tests/bar_util.h
+verification_09_snapback_driver_LDADD = libldpmp.la $(LDPMP_DEPS_LIBS)
 
 VERIFY_ENV = LDPMP='$(abs_top_builddir)/ldpmp' PYTHON_VTK='$(PYTHON_VTK)' \
 	VERIFY_BINDIR='$(abs_top_builddir)/verification' \
@@ -64,6 +69,8 @@ EXTRA_DIST += tests/test_verify_cli.sh verification/run.sh verification/README.m
 	verification/05-strength-envelope/plot.py \
 	verification/07-compaction/meta verification/07-compaction/README.md \
 	verification/07-compaction/plot.py \
+	verification/09-snapback/meta verification/09-snapback/README.md \
+	verification/09-snapback/plot.py \
 	verification/04-poisson-ratio/meta verification/04-poisson-ratio/README.md \
 	verification/04-poisson-ratio/study.sh verification/04-poisson-ratio/analyse.py \
 	verification/04-poisson-ratio/specimen.cfg.in \

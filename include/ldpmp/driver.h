@@ -138,6 +138,48 @@ typedef struct {
 int ldpmp_scheme_grid_create(const ldpmp_loading *ld, int max_cuts,
                              ldpmp_scheme *out);
 
+/** Options of the indirect displacement control scheme. */
+typedef struct {
+  /** Weights of the controlled measure m = c . v, one per extended DOF
+   *  (ldpmp_solver_measure_weights); copied at creation. */
+  const double *weights;
+  double increment;     /**< measure increment of the first step (m, > 0) */
+  double min_increment; /**< smallest increment after cuts (m); <= 0:
+                             increment / 2^max_cuts */
+  double max_increment; /**< largest increment after growth (m); <= 0:
+                             increment */
+  double target;        /**< the run ends when m reaches it (m; its sign is
+                             the direction) */
+  double rate;          /**< |dm/dt| (m/s): a step of dm lasts |dm| / rate */
+  int easy_iterations;  /**< grow the increment after a step that converged
+                             in at most this many iterations, no cut */
+  double growth;        /**< growth (and, inversely, cut) factor, > 1 */
+  int max_cuts;         /**< consecutive cuts before the run stops */
+  long max_steps;       /**< stop after this many steps (<= 0: no limit) */
+  /** Optional start under load control on the same pattern: while the
+   *  dissipated energy is at most switch_dissipation (J) the load factor
+   *  advances by lambda_increment per step; then the measure takes over.
+   *  switch_dissipation < 0 (default): indirect control from the start. */
+  double switch_dissipation;
+  double lambda_increment;
+} ldpmp_indirect_options;
+
+void ldpmp_indirect_options_defaults(ldpmp_indirect_options *o);
+
+/**
+ * Indirect displacement control (src/driver/scheme_indirect.c): the load
+ * factor lambda scales the loading's reference pattern (its channel values
+ * at the end of the first segment) and each step advances the measure by
+ * the current increment (ldpmp_solver_solve_indirect), cut by @c growth
+ * on failure and grown by it after easy steps. Extra columns:
+ * load_factor, measure, increment, control (0 load, 1 measure). The
+ * scheme's state (lambda, measure, increment, phase) is checkpointed.
+ * @p solver must outlive the scheme.
+ */
+int ldpmp_scheme_indirect_create(ldpmp_solver *solver,
+                                 const ldpmp_indirect_options *opt,
+                                 ldpmp_scheme *out);
+
 /* ---------------------------------------------------------------- driver */
 
 typedef struct ldpmp_driver ldpmp_driver;

@@ -253,6 +253,37 @@ void ldpmp_solver_state_save(const ldpmp_solver *s, void *buf);
 /** Restore a saved state (the next solve refactorises). */
 void ldpmp_solver_state_load(ldpmp_solver *s, const void *buf);
 
+/* ------------------------------------ indirect displacement control */
+
+/**
+ * Weights c (one per extended DOF) of the controlled measure
+ * m = c . v = mean over @p nodes_b of u_comp - mean over @p nodes_a of
+ * u_comp (component @p comp 0..2; a node tied to a platen contributes
+ * through the platen master). @p count_a may be 0 (m is then the mean
+ * displacement of the set b). @p c holds ext_dofs values.
+ */
+int ldpmp_solver_measure_weights(const ldpmp_solver *s, const size_t *nodes_a,
+                                 size_t count_a, const size_t *nodes_b,
+                                 size_t count_b, int comp, double *c);
+
+/**
+ * Newton on the interval (@p t0, @p t1) with the load factor lambda as an
+ * extra unknown (bordered Newton, src/solver/control_indirect.c): every
+ * prescribed DOF is lambda times its reference value and every force DOF
+ * carries lambda times its reference force, the reference being the
+ * loading's channel values at the end of its first segment; the
+ * constraint c . v = @p m_target closes the system. Each iteration solves
+ * K du_R = R and K du_q = q (q = dR/dlambda) with one factorisation, and
+ * d lambda follows from the linear constraint. @p lambda holds the
+ * committed load factor on entry and the converged one on success. The
+ * converged state is the trial (commit with ldpmp_solver_accept); errors
+ * as ldpmp_solver_solve. @p c == NULL: the constraint is lambda =
+ * @p m_target (plain load control along the same pattern).
+ */
+int ldpmp_solver_solve_indirect(ldpmp_solver *s, double t0, double t1,
+                                const double *c, double m_target,
+                                double *lambda, ldpmp_solve_stats *st);
+
 #ifdef __cplusplus
 }
 #endif

@@ -2,8 +2,13 @@
 ## time-stepping schemes and restart checkpoints.
 pkginclude_HEADERS += include/ldpmp/driver.h
 libldpmp_la_SOURCES += src/driver/driver.c src/driver/driver_impl.h \
-	src/driver/scheme_grid.c src/driver/checkpoint.c
+	src/driver/scheme_grid.c src/driver/checkpoint.c \
+	src/driver/scheme_indirect.c
 check_PROGRAMS += tests/test_driver
 tests_test_driver_SOURCES = tests/test_driver.c tests/mesh_util.h
 tests_test_driver_LDADD = libldpmp.la $(LDPMP_DEPS_LIBS)
 TESTS += tests/test_driver
+check_PROGRAMS += tests/test_indirect
+tests_test_indirect_SOURCES = tests/test_indirect.c tests/bar_util.h
+tests_test_indirect_LDADD = libldpmp.la $(LDPMP_DEPS_LIBS)
+TESTS += tests/test_indirect

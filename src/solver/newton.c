@@ -265,3 +265,14 @@ void ldpmp_solver_accept(ldpmp_solver *s, double t1) {
   s->time = t1;
 }
 
+
+/* Internal entry points for the load controls in their own files
+   (solver_impl.h): the reduction maps and the factorisation. */
+void ldpmp_solver_expand_(const ldpmp_solver *s, const double *v, double *u) {
+  expand(s, v, u);
+}
+void ldpmp_solver_contract_(const ldpmp_solver *s, const double *f,
+                            double *g) {
+  contract(s, f, g);
+}
+int ldpmp_solver_factorize_(ldpmp_solver *s) { return factorize(s); }

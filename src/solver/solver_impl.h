@@ -63,4 +63,10 @@ struct ldpmp_solver {
   double external_work;
 };
 
+/* solver.c: u = T v, g = T^T f and the factorisation of the reduced
+   tangent assembled from s->kfull (for src/solver/control_*.c) */
+void ldpmp_solver_expand_(const ldpmp_solver *s, const double *v, double *u);
+void ldpmp_solver_contract_(const ldpmp_solver *s, const double *f, double *g);
+int ldpmp_solver_factorize_(ldpmp_solver *s);
+
 #endif

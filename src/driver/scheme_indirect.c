@@ -1,0 +1,324 @@
+/**
+ * @file scheme_indirect.c
+ * @brief Time-stepping scheme "indirect": indirect displacement control.
+ *        Each global step advances the controlled measure m (a relative
+ *        displacement of two node sets) by the current increment, the load
+ *        factor following from the bordered Newton solve
+ *        (ldpmp_solver_solve_indirect). A step whose solve fails is split
+ *        into halved substeps (at most max_cuts halvings); the next step's
+ *        increment is cut after a step that needed cuts and grown after an
+ *        easy one. Optionally the run starts under load control on the
+ *        same pattern and switches to the measure once the dissipated
+ *        energy exceeds a threshold. docs/formulation.md, "Indirect
+ *        displacement control".
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "ldpmp/driver.h"
+
+typedef struct {
+  ldpmp_solver *solver;
+  ldpmp_indirect_options o;
+  double *c;       /* measure weights (ext DOFs) */
+  size_t next;
+  double dir;      /* sign of the target */
+  double seconds_per_metre;
+  /* committed state (checkpointed) */
+  double lambda, measure, h, h_lambda;
+  int phase;       /* 0: load control, 1: measure */
+  /* step in progress */
+  double dx;       /* this step's increment of lambda (phase 0) or m */
+  int step_phase;
+  double last_increment;
+} indirect;
+
+void ldpmp_indirect_options_defaults(ldpmp_indirect_options *o) {
+  memset(o, 0, sizeof *o);
+  o->easy_iterations = 4;
+  o->growth = 1.5;
+  o->max_cuts = 8;
+  o->switch_dissipation = -1.0;
+}
+
+static double measure_of(const indirect *x, const double *v) {
+  double m = 0.0;
+  for (size_t e = 0; e < x->next; e++) {
+    m += x->c[e] * v[e];
+  }
+  return m;
+}
+
+static int ind_finished(void *content, long step, double t) {
+  indirect *x = content;
+  (void)t;
+  if (x->o.max_steps > 0 && step >= x->o.max_steps) {
+    return 1;
+  }
+  return x->phase == 1 &&
+         x->dir * (x->o.target - x->measure) <= 1e-12 * fabs(x->o.target);
+}
+
+static int ind_begin_step(void *content, long step, double t,
+                          double *t_end) {
+  indirect *x = content;
+  (void)step;
+  if (x->phase == 0) {
+    double internal, dissipated;
+    ldpmp_lattice_energies(ldpmp_solver_lattice(x->solver), &internal,
+                           &dissipated);
+    if (dissipated > x->o.switch_dissipation) {
+      x->phase = 1;
+      ldpmp_log_info("indirect control: dissipation %.3e J exceeds %.3e J "
+                     "at step %ld (load factor %.6g): the measure takes over",
+                     dissipated, x->o.switch_dissipation, step, x->lambda);
+    }
+  }
+  x->step_phase = x->phase;
+  if (x->phase == 0) {
+    x->dx = x->h_lambda;
+    *t_end = t + x->h_lambda / x->o.lambda_increment * x->o.increment *
+                     x->seconds_per_metre;
+  } else {
+    double rest = x->o.target - x->measure;
+    x->dx = x->dir * x->h;
+    if (fabs(x->dx) >= fabs(rest) * (1.0 - 1e-9) ||
+        fabs(rest) - fabs(x->dx) < 0.25 * x->o.min_increment) {
+      x->dx = rest; /* land on the target, no sliver step after it */
+    }
+    *t_end = t + fabs(x->dx) * x->seconds_per_metre;
+  }
+  return LDPMP_SUCCESS;
+}
+
+static int ind_substeps(indirect *x, ldpmp_solver *solver, double t,
+                        double t_end, ldpmp_solve_stats *st, int *ncuts);
+
+static int ind_advance(void *content, ldpmp_solver *solver, double t,
+                       double t_end, ldpmp_step_info *info) {
+  indirect *x = content;
+  ldpmp_solve_stats acc;
+  memset(&acc, 0, sizeof acc);
+  int cuts = 0;
+  int rc = ind_substeps(x, solver, t, t_end, &acc, &cuts);
+  if (rc && x->step_phase == 0 &&
+      (rc == LDPMP_ECONVERGE || rc == LDPMP_ENUMERIC ||
+       rc == LDPMP_ESINGULAR)) {
+    /* load control finds no equilibrium (a limit point): the measure takes
+       over from the committed state, for the rest of this step too */
+    ldpmp_log_info("indirect control: load control failed at load factor "
+                   "%.6g (%s): the measure takes over",
+                   x->lambda, ldpmp_error_message());
+    x->phase = x->step_phase = 1;
+    x->dx = x->dir * x->h;
+    rc = ind_substeps(x, solver, ldpmp_solver_time(solver), t_end, &acc,
+                      &cuts);
+  }
+  if (rc) {
+    return rc;
+  }
+  const int load = x->step_phase == 0;
+  info->iterations = acc.iterations;
+  info->factorizations = acc.factorizations;
+  info->residual = acc.residual;
+  info->lattice = acc.lattice;
+  info->cuts = cuts;
+  /* the next increment */
+  double *h = load ? &x->h_lambda : &x->h;
+  double hmin = load ? 0.0 : x->o.min_increment;
+  double hmax = load ? x->o.lambda_increment : x->o.max_increment;
+  x->last_increment = x->dx;
+  if (cuts > 0) {
+    *h = fmax(hmin, *h / x->o.growth);
+  } else if (acc.iterations <= x->o.easy_iterations) {
+    *h = fmin(hmax, *h * x->o.growth);
+  }
+  return LDPMP_SUCCESS;
+}
+
+/* the substeps of one step from the committed state at t */
+static int ind_substeps(indirect *x, ldpmp_solver *solver, double t,
+                        double t_end, ldpmp_solve_stats *st, int *ncuts) {
+  ldpmp_solve_stats acc = *st;
+  const int load = x->step_phase == 0;
+  const double x0 = load ? x->lambda : x->measure, x1 = x0 + x->dx;
+  double xa = x0, ta = t, hs = x->dx;
+  int cuts = 0, consecutive = 0;
+  while (fabs(x1 - xa) > 1e-14 * fabs(x->dx)) {
+    double xb = fabs(hs) >= fabs(x1 - xa) * (1.0 - 1e-12) ? x1 : xa + hs;
+    double tb = xb == x1 ? t_end : t + (t_end - t) * (xb - x0) / x->dx;
+    double lam = x->lambda;
+    int rc = ldpmp_solver_solve_indirect(solver, ta, tb, load ? NULL : x->c,
+                                         xb, &lam, &acc);
+    if (rc == LDPMP_SUCCESS) {
+      ldpmp_solver_accept(solver, tb);
+      x->lambda = lam;
+      x->measure = measure_of(x, ldpmp_solver_ext_values(solver));
+      if (!load) {
+        x->measure = xb; /* the constraint holds to rounding: keep the
+                            grid exact */
+      }
+      xa = xb;
+      ta = tb;
+      if (consecutive > 0) {
+        hs *= x->o.growth;
+        consecutive = 0;
+      }
+      continue;
+    }
+    if (rc != LDPMP_ECONVERGE && rc != LDPMP_ENUMERIC &&
+        rc != LDPMP_ESINGULAR) {
+      *st = acc;
+      return rc;
+    }
+    cuts++;
+    consecutive++;
+    if (consecutive > x->o.max_cuts ||
+        fabs(0.5 * hs) < (load ? 1e-12 : x->o.min_increment) * 0.999) {
+      char msg[1024];
+      snprintf(msg, sizeof msg, "%s", ldpmp_error_message());
+      *st = acc;
+      *ncuts += cuts;
+      return LDPMP_ERROR(rc,
+                         "indirect control, %s %.6g -> %.6g (t = %g s): no "
+                         "convergence after %d cuts; last error: %s",
+                         load ? "load factor" : "measure", xa, xa + hs, ta,
+                         consecutive - 1, msg);
+    }
+    ldpmp_log_debug("indirect control: cutting the substep at %s %.6g (%s)",
+                    load ? "load factor" : "measure", xa,
+                    ldpmp_error_message());
+    hs *= 0.5;
+  }
+
+  *st = acc;
+  *ncuts += cuts;
+  return LDPMP_SUCCESS;
+}
+
+static size_t ind_ncol(void *content) {
+  (void)content;
+  return 4;
+}
+static const char *ind_name(void *content, size_t i) {
+  (void)content;
+  static const char *const names[4] = {"load_factor", "measure", "increment",
+                                       "control"};
+  return i < 4 ? names[i] : "";
+}
+static void ind_values(void *content, double *v) {
+  indirect *x = content;
+  v[0] = x->lambda;
+  v[1] = x->measure;
+  v[2] = x->last_increment;
+  v[3] = (double)x->step_phase;
+}
+
+/* checkpoint: lambda, measure, h, h_lambda, last increment (doubles),
+   phase (double 0/1) */
+static size_t ind_bytes(void *content) {
+  (void)content;
+  return 6 * sizeof(double);
+}
+static void ind_save(void *content, void *buf) {
+  indirect *x = content;
+  const double a[6] = {x->lambda, x->measure,       x->h,
+                       x->h_lambda, x->last_increment, (double)x->phase};
+  memcpy(buf, a, sizeof a);
+}
+static int ind_load(void *content, const void *buf) {
+  indirect *x = content;
+  double a[6];
+  memcpy(a, buf, sizeof a);
+  if (!(a[5] == 0.0 || a[5] == 1.0) || !(a[2] > 0.0)) {
+    return LDPMP_ERROR(LDPMP_EIO, "indirect control: bad checkpoint state");
+  }
+  x->lambda = a[0];
+  x->measure = a[1];
+  x->h = a[2];
+  x->h_lambda = a[3];
+  x->last_increment = a[4];
+  x->phase = (int)a[5];
+  x->step_phase = x->phase;
+  return LDPMP_SUCCESS;
+}
+
+static void ind_destroy(void *content) {
+  indirect *x = content;
+  if (x) {
+    free(x->c);
+    free(x);
+  }
+}
+
+static const ldpmp_scheme_ops indirect_ops = {
+    .name = "indirect",
+    .finished = ind_finished,
+    .begin_step = ind_begin_step,
+    .advance = ind_advance,
+    .column_count = ind_ncol,
+    .column_name = ind_name,
+    .column_values = ind_values,
+    .state_bytes = ind_bytes,
+    .state_save = ind_save,
+    .state_load = ind_load,
+    .destroy = ind_destroy,
+};
+
+int ldpmp_scheme_indirect_create(ldpmp_solver *solver,
+                                 const ldpmp_indirect_options *opt,
+                                 ldpmp_scheme *out) {
+  out->content = NULL;
+  out->ops = NULL;
+  if (!solver || !opt || !opt->weights) {
+    return LDPMP_ERROR(LDPMP_EINVAL, "indirect control: NULL argument");
+  }
+  if (!(opt->increment > 0.0) || !(opt->rate > 0.0) ||
+      !(opt->target != 0.0) || !isfinite(opt->target) ||
+      !(opt->growth > 1.0) || opt->max_cuts < 0 ||
+      (opt->switch_dissipation >= 0.0 && !(opt->lambda_increment > 0.0))) {
+    return LDPMP_ERROR(LDPMP_EINVAL,
+                       "indirect control: needs increment > 0, rate > 0, "
+                       "target != 0, growth > 1, max_cuts >= 0 and, with a "
+                       "switch, lambda_increment > 0");
+  }
+  indirect *x = calloc(1, sizeof *x);
+  if (!x) {
+    return LDPMP_ERROR(LDPMP_ENOMEM, "indirect control: out of memory");
+  }
+  x->solver = solver;
+  x->o = *opt;
+  ldpmp_solver_sizes(solver, NULL, &x->next);
+  x->c = malloc((x->next + 1) * sizeof(double));
+  if (!x->c) {
+    free(x);
+    return LDPMP_ERROR(LDPMP_ENOMEM, "indirect control: out of memory");
+  }
+  memcpy(x->c, opt->weights, x->next * sizeof(double));
+  if (!(x->o.min_increment > 0.0)) {
+    x->o.min_increment = opt->increment / pow(2.0, (double)opt->max_cuts);
+  }
+  if (!(x->o.max_increment > 0.0)) {
+    x->o.max_increment = opt->increment;
+  }
+  if (x->o.min_increment > opt->increment ||
+      x->o.max_increment < opt->increment) {
+    free(x->c);
+    free(x);
+    return LDPMP_ERROR(LDPMP_EINVAL, "indirect control: expected "
+                                     "min_increment <= increment <= "
+                                     "max_increment");
+  }
+  x->dir = opt->target > 0.0 ? 1.0 : -1.0;
+  x->seconds_per_metre = 1.0 / opt->rate;
+  x->h = opt->increment;
+  x->h_lambda = opt->lambda_increment;
+  x->phase = opt->switch_dissipation >= 0.0 ? 0 : 1;
+  x->step_phase = x->phase;
+  x->measure = measure_of(x, ldpmp_solver_ext_values(solver));
+  out->content = x;
+  out->ops = &indirect_ops;
+  return LDPMP_SUCCESS;
+}
