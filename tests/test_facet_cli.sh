@@ -83,5 +83,29 @@ for ex in relaxation creep tension-softening shear-compression; do
   [ $rc -eq 0 ] && [ "$(wc -l < "$tmp/$ex.csv")" -gt 100 ]; ok $? "example $ex runs"
 done
 
+# plausibility: far-off parameters warn (naming key, value and range) and run
+warn() {
+  printf 'material = { %s };\n%s\n' "$1" "$good_history" > "$tmp/warn.cfg"
+  "$LDPMP" facet -o "$tmp/warn.csv" "$tmp/warn.cfg" >/dev/null 2>"$tmp/err"; rc=$?
+  [ $rc -eq 0 ] && grep -q "warn.cfg:[0-9]*: $2 = .* lies far outside .*plausible $3" "$tmp/err" &&
+    { [ -z "$4" ] || grep -q "$4" "$tmp/err"; }
+  ok $? "$5: warning names $2 and the range $3, exit 0 ($(grep warning "$tmp/err" | head -n 1 | head -c 200))"
+}
+warn 'E = 3000; nu = 0.35;' 'material.E' '1e+08 to 2e+11 Pa' 'meant in MPa' 'E = 3000 (MPa slip)'
+warn 'E = 1e-300; nu = 0.35;' 'material.E' '1e+08 to 2e+11 Pa' '' 'E = 1e-300'
+warn 'E = 3e9; nu = 0.35; fracture = { f_t = 60; f_s = 90e6; G_ft = 200.0; G_fs = 1000.0; mu0 = 0.2; friction = "linear"; };' \
+     'material.fracture.f_t' '100000 to 3e+08 Pa' 'meant in MPa' 'f_t = 60 (MPa slip)'
+warn 'E = 3e9; nu = 0.35; leonov = { sigma_D0 = 2e6; temperature = 23.0; };' \
+     'material.leonov.temperature' '150 to 700 K' 'Celsius' 'temperature 23 K'
+warn 'E = 3e9; nu = 0.35; leonov = { chain = ( { E = 1e-9; theta = 1.0; } ); };' \
+     'material.leonov.chain.\[0\].E' '1000 to 2e+11 Pa' '' 'chain modulus 1e-9 Pa'
+printf 'material = { %s };\n%s\n' "$good_material" "$good_history" > "$tmp/plain.cfg"
+"$LDPMP" facet -o "$tmp/plain.csv" "$tmp/plain.cfg" >/dev/null 2>"$tmp/err"; rc=$?
+[ $rc -eq 0 ] && ! grep -q "lies far outside" "$tmp/err"; ok $? "typical epoxy parameters: no plausibility warning"
+for ex in relaxation creep tension-softening shear-compression; do
+  "$LDPMP" facet -o "$tmp/$ex-w.csv" "$top_srcdir/examples/facet/$ex.cfg" >/dev/null 2>"$tmp/err"
+  ! grep -q "lies far outside" "$tmp/err"; ok $? "example $ex: no plausibility warning"
+done
+
 echo "1..$n"
 [ $failed -eq 0 ]

@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "cli/input_material.h"
+#include "ldpmp/core.h"
 
 static const ldpmp_key chain_unit_keys[] = {
     {.name = "E", .type = LDPMP_KEY_REAL, .unit = "Pa", .required = 1,
@@ -164,6 +165,68 @@ static const char *key_of_field(const char *field, char *buf, size_t size) {
   return "";
 }
 
+/* ---- plausibility: warn (never refuse) when a parameter lies far outside
+ * what particle-filled polymers, mortars and concretes have. The ranges are
+ * deliberately wide (a decade or more beyond docs/parameters.md's sets):
+ * their job is to catch unit slips (E = 3000 meant as MPa) and typos
+ * (E = 1e-300), not to judge a calibration. */
+typedef struct {
+  const char *key;  /* relative to the material prefix */
+  double lo, hi;    /* plausible range, SI */
+  const char *unit; /* shown in the message */
+} plausible_range;
+
+static const plausible_range plausible[] = {
+    {"E", 1e8, 2e11, "Pa"},
+    {"fracture.f_t", 1e5, 3e8, "Pa"},
+    {"fracture.f_s", 1e5, 1e9, "Pa"},
+    {"fracture.G_ft", 1.0, 1e5, "J/m^2"},
+    {"fracture.G_fs", 1.0, 1e6, "J/m^2"},
+    {"fracture.mu0", 0.0, 2.0, ""},
+    {"leonov.E_long", 0.0, 2e11, "Pa"},
+    {"leonov.sigma_D0", 1e4, 1e9, "Pa"},
+    {"leonov.temperature", 150.0, 700.0, "K"},
+    {"compaction.f_Nc0", 1e6, 1e10, "Pa"},
+    {"compaction.H_c0", 1e6, 1e12, "Pa"},
+};
+
+static void warn_implausible(const ldpmp_input *in, const char *path,
+                             double v, double lo, double hi,
+                             const char *unit) {
+  if (!(v < lo || v > hi)) {
+    return;
+  }
+  const char *hint = "";
+  if (strcmp(unit, "Pa") == 0 && v < lo && 1e6 * v >= lo && 1e6 * v <= hi) {
+    hint = " (ldpmp is SI: was it meant in MPa? then write it times 1e6)";
+  } else if (strcmp(unit, "K") == 0 && v < lo) {
+    hint = " (temperatures are absolute: add 273.15 to degrees Celsius)";
+  }
+  ldpmp_log_warn("%s:%d: %s = %g %s lies far outside polymers, mortars and "
+                 "concretes (plausible %g to %g %s)%s; running anyway",
+                 ldpmp_input_filename(in), ldpmp_input_line(in, path), path,
+                 v, unit, lo, hi, unit, hint);
+}
+
+static void warn_material(const ldpmp_input *in, const char *prefix) {
+  char p[256], q[256];
+  for (size_t i = 0; i < sizeof plausible / sizeof plausible[0]; i++) {
+    join(p, sizeof p, prefix, plausible[i].key);
+    if (ldpmp_input_has(in, p)) {
+      warn_implausible(in, p, ldpmp_input_real(in, p), plausible[i].lo,
+                       plausible[i].hi, plausible[i].unit);
+    }
+  }
+  join(q, sizeof q, prefix, "leonov.chain");
+  size_t n = ldpmp_input_count(in, q);
+  for (size_t i = 0; i < n; i++) {
+    char unit[32];
+    snprintf(unit, sizeof unit, "[%zu].E", i);
+    join(p, sizeof p, q, unit);
+    warn_implausible(in, p, ldpmp_input_real(in, p), 1e3, 2e11, "Pa");
+  }
+}
+
 int ldpmp_cli_read_material(const ldpmp_input *in, const char *prefix,
                             ldpmp_material *m) {
   char p[256], q[256];
@@ -246,6 +309,7 @@ int ldpmp_cli_read_material(const ldpmp_input *in, const char *prefix,
         in, join(p, sizeof p, prefix, key_of_field(bad, key, sizeof key)), "%s",
         msg);
   }
+  warn_material(in, prefix);
   return LDPMP_SUCCESS;
 }
 
