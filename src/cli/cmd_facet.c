@@ -9,6 +9,7 @@
 
 #include "cli/commands.h"
 #include "cli/input_material.h"
+#include "cli/plot.h"
 #include "ldpmp/csv.h"
 #include "ldpmp/input.h"
 #include "ldpmp/material.h"
@@ -48,6 +49,9 @@ static const ldpmp_key solver_keys[] = {
 static const ldpmp_key output_keys[] = {
     {.name = "csv", .type = LDPMP_KEY_STRING, .doc = "CSV output file",
      .def = "facet.csv"},
+    {.name = "plot", .type = LDPMP_KEY_BOOL, .def = "false",
+     .doc = "also write <csv>_stress_time.png and <csv>_stress_strain.png "
+            "(scripts/plot_facet.py; needs matplotlib)"},
     {.name = NULL}};
 
 static const ldpmp_key facet_schema[] = {
@@ -90,6 +94,8 @@ static void usage(FILE *f) {
           "  --dt S                       time step (solver.dt)\n"
           "  --rtol X, --atol PA          CVODE tolerances (solver.rtol/atol)\n"
           "  -o, --output FILE.csv        CSV output (output.csv)\n"
+          "  --plot                       also plot stresses against time and\n"
+          "                               strain (output.plot; PNGs beside the CSV)\n"
           "  --help-input                 list every input key\n"
           "  -q, -v                       quieter / more verbose\n"
           "  -h, --help                   this help\n"
@@ -108,12 +114,14 @@ int ldpmp_cmd_facet(int argc, char **argv) {
       {"rtol", required_argument, NULL, 'R'},
       {"atol", required_argument, NULL, 'A'},
       {"output", required_argument, NULL, 'o'},
+      {"plot", no_argument, NULL, 'P'},
       {"help-input", no_argument, NULL, 'S'},
       {"help", no_argument, NULL, 'h'},
       {"quiet", no_argument, NULL, 'q'},
       {"verbose", no_argument, NULL, 'v'},
       {NULL, 0, NULL, 0}};
   const char *opt_integrator = NULL, *opt_out = NULL;
+  int opt_plot = 0;
   double opt_dt = NAN, opt_rtol = NAN, opt_atol = NAN;
   ldpmp_input *in = NULL;
   ldpmp_material mat;
@@ -172,6 +180,9 @@ int ldpmp_cmd_facet(int argc, char **argv) {
     }
     case 'o':
       opt_out = optarg;
+      break;
+    case 'P':
+      opt_plot = 1;
       break;
     case 'S':
       ldpmp_input_print_schema(stdout, facet_schema, "", 0);
@@ -372,6 +383,18 @@ int ldpmp_cmd_facet(int argc, char **argv) {
                  sig[0] + sig[1], sqrt(sig[2] * sig[2] + sig[3] * sig[3]),
                  ldpmp_facet_crack_opening(&st), ldpmp_facet_damage(&mat, &st),
                  ldpmp_facet_dissipated(&st));
+  if (opt_plot || ldpmp_input_bool(in, "output.plot")) {
+    ldpmp_csv_close(&csv);
+    const char *args[] = {csv_path, NULL};
+    if (ldpmp_cli_plot("plot_facet.py", args) == 0) {
+      size_t len = strlen(csv_path);
+      int stem = (int)(len > 4 && strcmp(csv_path + len - 4, ".csv") == 0
+                           ? len - 4
+                           : len);
+      ldpmp_log_info("plots: %.*s_stress_time.png, %.*s_stress_strain.png",
+                     stem, csv_path, stem, csv_path);
+    }
+  }
   exit_code = LDPMP_EXIT_OK;
 done:
   ldpmp_csv_close(&csv);

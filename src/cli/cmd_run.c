@@ -42,7 +42,9 @@ static void usage(FILE *f) {
           "                 energies and their balance error, iterations)\n"
           "  nodes.pvd      node displacements and rotations (ParaView)\n"
           "  facets.pvd     facets with crack opening, damage, stresses\n"
-          "  curve.png      load-displacement plot of the first channel\n"
+          "  curve.png      the test's curve (stress-strain, creep, relaxation,\n"
+          "                 load-displacement), damage.png, crack_widths.png,\n"
+          "                 cracks.png (scripts/plot_run.py, render_cracks.py)\n"
           "  checkpoint.bin restart point (ldpmp run --restart FILE.cfg)\n"
           "\n"
           "Options:\n"
@@ -543,13 +545,10 @@ int ldpmp_cmd_run(int argc, char **argv) {
                  lst.factorizations, lst.factor_seconds, lst.solves,
                  lst.solve_seconds, dir);
   if (cfg.plot && !no_plot && stop_after < 0) {
-    char png[1300], xl[160], yl[160];
-    snprintf(png, sizeof png, "%s/curve.png", dir);
-    snprintf(xl, sizeof xl, "%s", colbuf[0]);
-    snprintf(yl, sizeof yl, "%s", colbuf[1]);
-    const char *args[] = {csv_path, png, xl, yl, NULL};
-    if (ldpmp_cli_plot("plot_curve.py", args) == 0) {
-      ldpmp_log_info("plot: %s", png);
+    const char *args[] = {dir, NULL};
+    if (ldpmp_cli_plot("plot_run.py", args) == 0) {
+      ldpmp_log_info("plots: curve.png, damage.png, crack_widths.png in %s",
+                     dir);
     }
     char pvd[1300], png2[1300];
     snprintf(pvd, sizeof pvd, "%s/facets.pvd", dir);

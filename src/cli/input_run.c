@@ -156,7 +156,8 @@ const ldpmp_key ldpmp_schema_output[] = {
      .range = "[0, inf)",
      .doc = "write a restart checkpoint every N steps (0: never)"},
     {.name = "plot", .type = LDPMP_KEY_BOOL, .def = "true",
-     .doc = "make the load-displacement PNG at the end"},
+     .doc = "make the PNG figures at the end (curve, damage, crack widths, "
+            "crack pattern; scripts/plot_run.py)"},
     {.name = NULL}};
 
 const ldpmp_key ldpmp_schema_run[] = {
