@@ -13,7 +13,9 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include <math.h>
 #include "ldpmp/vtk.h"
+#include "mesh_util.h"
 #include "tap.h"
 
 static int exists(const char *p) {
@@ -58,7 +60,7 @@ static char *slurp(const char *p) {
 int main(int argc, char **argv) {
   const char *dir = argc > 1 ? argv[1] : "test_geometry_vtk.out";
   char path[1024];
-  tap_plan(10);
+  tap_plan(15);
   if (mkdir(dir, 0777) != 0 && errno != EEXIST) {
     tap_diag("cannot create %s", dir);
     return 1;
@@ -150,5 +152,68 @@ int main(int argc, char **argv) {
   free(text);
   tap_ok(p == NULL, "pvd_destroy sets the handle to NULL");
   tap_ok(count_tmp(dir) == 0, "no temporary file left behind");
+
+  /* facet surface on shared points: a rigid motion u = u0 + theta x of
+   * every node moves every point by exactly u0 + theta x (the closed form
+   * of a rigid body), corners keep their positions, points are shared */
+  ldpmp_mesh *m = test_box_mesh(0.01, 0.01, 0.01, 3.0e-3, 3);
+  ldpmp_facet_surface *fs = NULL;
+  rc = m ? ldpmp_facet_surface_create(m, 0.0, &fs) : LDPMP_EINVAL;
+  tap_ok(rc == LDPMP_SUCCESS && fs && fs->facet_count == m->facet_count &&
+             fs->point_count < m->facet_count,
+         "facet surface: %zu shared points for %zu facets (%zu corners)",
+         fs ? fs->point_count : 0, m ? m->facet_count : 0,
+         m ? 3 * m->facet_count : 0);
+  double corner_err = 0.0;
+  for (size_t k = 0; fs && k < 3 * fs->facet_count; k++) {
+    for (int c = 0; c < 3; c++) {
+      corner_err = fmax(corner_err, fabs(fs->points[3 * fs->triangles[k] + c] -
+                                         m->facet_vertices[3 * k + c]));
+    }
+  }
+  tap_ok(fs && corner_err < 1e-10, "every corner within 1e-10 m of its "
+         "facet vertex (%.3g m)", corner_err);
+  int shared_pair = 0;
+  for (size_t q = 0; fs && q < fs->point_count; q++) {
+    size_t a = fs->corner_start[q], e = fs->corner_start[q + 1];
+    for (size_t r = a; r < e && !shared_pair; r++) {
+      size_t k0 = fs->corner_facet[a], k = fs->corner_facet[r];
+      shared_pair = m->facet_nodes[2 * k0] != m->facet_nodes[2 * k] ||
+                    m->facet_nodes[2 * k0 + 1] != m->facet_nodes[2 * k + 1];
+    }
+  }
+  tap_ok(shared_pair, "points are shared between facets of different "
+                      "particle pairs");
+  double u0[3] = {1e-5, -2e-5, 3e-5}, th[3] = {2e-3, -1e-3, 5e-4};
+  double *u = m ? malloc(6 * m->node_count * sizeof *u) : NULL;
+  double *dsp = fs ? malloc(3 * fs->point_count * sizeof *dsp) : NULL;
+  double err = 1.0;
+  if (u && dsp) {
+    for (size_t i = 0; i < m->node_count; i++) {
+      const double *x = &m->node_x[3 * i];
+      u[6 * i + 0] = u0[0] + th[1] * x[2] - th[2] * x[1];
+      u[6 * i + 1] = u0[1] + th[2] * x[0] - th[0] * x[2];
+      u[6 * i + 2] = u0[2] + th[0] * x[1] - th[1] * x[0];
+      memcpy(&u[6 * i + 3], th, sizeof th);
+    }
+    ldpmp_facet_surface_displacement(fs, m, u, dsp);
+    err = 0.0;
+    for (size_t q = 0; q < fs->point_count; q++) {
+      const double *x = &fs->points[3 * q];
+      double ex[3] = {u0[0] + th[1] * x[2] - th[2] * x[1],
+                      u0[1] + th[2] * x[0] - th[0] * x[2],
+                      u0[2] + th[0] * x[1] - th[1] * x[0]};
+      for (int c = 0; c < 3; c++) {
+        err = fmax(err, fabs(dsp[3 * q + c] - ex[c]));
+      }
+    }
+  }
+  tap_ok(err < 1e-15, "rigid motion: point displacements = u0 + theta x "
+                      "(max error %.3g m)", err);
+  free(u);
+  free(dsp);
+  ldpmp_facet_surface_destroy(&fs);
+  ldpmp_mesh_destroy(&m);
+  tap_ok(fs == NULL, "facet_surface_destroy sets the handle to NULL");
   return tap_done();
 }

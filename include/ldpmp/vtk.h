@@ -26,6 +26,7 @@
 #include <stddef.h>
 #include <stdint.h>
 #include "ldpmp/core.h"
+#include "ldpmp/mesh.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -70,6 +71,10 @@ typedef struct {
   size_t point_data_count;
   const ldpmp_vtk_array *cell_data;
   size_t cell_data_count;
+  /** field data: arrays of one tuple of @c components values each (time,
+   *  step, applied loads of a frame); may be NULL */
+  const ldpmp_vtk_array *field_data;
+  size_t field_data_count;
 } ldpmp_vtu_desc;
 
 /** Number of nodes per cell of a LDPMP_VTK_* type (0 if unknown). */
@@ -97,6 +102,47 @@ int ldpmp_pvd_create(const char *path, ldpmp_pvd **out);
 int ldpmp_pvd_add(ldpmp_pvd *pvd, double time, int part, const char *file);
 /** Free (the file stays); NULL-safe, sets *pvd to NULL. */
 void ldpmp_pvd_destroy(ldpmp_pvd **pvd);
+
+/**
+ * Write a VTK XML multiblock file (.vtm) grouping @p count datasets, block
+ * k named @p names[k] and read from @p files[k] (relative to the .vtm),
+ * atomically to @p path.
+ */
+int ldpmp_vtk_write_vtm(const char *path, const char *const *names,
+                        const char *const *files, size_t count);
+
+/**
+ * The facet triangles of a mesh on shared points: corners that coincide
+ * (within @p tol m; 0: 1e-9 of the mesh's extent) become one point, so the
+ * facets of one particle pair form one connected polygon and neighbouring
+ * polygons share their edges (ParaView's Connectivity then finds one region
+ * per crack).
+ */
+typedef struct {
+  size_t point_count;
+  double *points;      /**< 3*point_count reference positions (m) */
+  size_t facet_count;
+  size_t *triangles;   /**< 3*facet_count point indices, facet order */
+  size_t *corner_start;/**< point_count+1: corners of point p are
+                            corner_facet[corner_start[p] .. [p+1]-1] */
+  size_t *corner_facet;/**< 3*facet_count facet of each corner */
+} ldpmp_facet_surface;
+
+/** Build the shared-point facet surface of @p mesh. */
+int ldpmp_facet_surface_create(const ldpmp_mesh *mesh, double tol,
+                               ldpmp_facet_surface **out);
+/**
+ * Displacement (3 per point, m) of the surface's points from the nodes'
+ * 6 DOFs @p u (ux uy uz rx ry rz per node, small rotations): each facet
+ * corner moves with the mean of the rigid motions of the facet's two
+ * particles, and a point with the mean over its corners. Feed it to
+ * ParaView's Warp By Vector.
+ */
+void ldpmp_facet_surface_displacement(const ldpmp_facet_surface *s,
+                                      const ldpmp_mesh *mesh, const double *u,
+                                      double *disp);
+/** Free; NULL-safe, sets *s to NULL. */
+void ldpmp_facet_surface_destroy(ldpmp_facet_surface **s);
 
 #ifdef __cplusplus
 }

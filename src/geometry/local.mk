@@ -15,6 +15,6 @@ BENCH_PROGRAMS_RUN += bench/bench_mesh
 bench_bench_mesh_SOURCES = bench/bench_mesh.c
 bench_bench_mesh_LDADD = libldpmp.la $(LDPMP_DEPS_LIBS)
 check_PROGRAMS += tests/test_geometry_vtk
-tests_test_geometry_vtk_SOURCES = tests/test_geometry_vtk.c
+tests_test_geometry_vtk_SOURCES = tests/test_geometry_vtk.c tests/mesh_util.h
 tests_test_geometry_vtk_LDADD = libldpmp.la $(LDPMP_DEPS_LIBS)
 TESTS += tests/test_geometry_vtk

@@ -1,7 +1,9 @@
 /* ldpmp io: VTK XML UnstructuredGrid (.vtu, appended raw binary) and .pvd
- * collection writers. Atomic: written to a temporary name, then renamed. */
+ * collection writers, .vtm multiblock groups, the facet surface on shared
+ * points. Atomic: written to a temporary name, then renamed. */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
+#include <math.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -181,6 +183,7 @@ int ldpmp_vtk_write_vtu(const char *path, const ldpmp_vtu_desc *d) {
   }
   LDPMP_CHECK(check_arrays(d->point_data, d->point_data_count, "point"));
   LDPMP_CHECK(check_arrays(d->cell_data, d->cell_data_count, "cell"));
+  LDPMP_CHECK(check_arrays(d->field_data, d->field_data_count, "field"));
   if (!d->connectivity &&
       (size_t)npc * d->cell_count > d->point_count) {
     return LDPMP_ERROR(LDPMP_EINVAL,
@@ -214,9 +217,25 @@ int ldpmp_vtk_write_vtu(const char *path, const ldpmp_vtu_desc *d) {
           "<?xml version=\"1.0\"?>\n"
           "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" "
           "byte_order=\"%s\" header_type=\"UInt64\">\n"
-          "  <UnstructuredGrid>\n"
-          "    <Piece NumberOfPoints=\"%zu\" NumberOfCells=\"%zu\">\n",
-          little_endian() ? "LittleEndian" : "BigEndian", np, nc);
+          "  <UnstructuredGrid>\n",
+          little_endian() ? "LittleEndian" : "BigEndian");
+  if (d->field_data_count) {
+    fprintf(f, "    <FieldData>\n");
+    for (size_t k = 0; k < d->field_data_count; k++) {
+      const ldpmp_vtk_array *a = &d->field_data[k];
+      char nm[512];
+      fprintf(f,
+              "      <DataArray type=\"%s\" Name=\"%s\" "
+              "NumberOfComponents=\"%d\" NumberOfTuples=\"1\" "
+              "format=\"appended\" offset=\"%llu\"/>\n",
+              type_name(a->type), xml_name(a->name, nm, sizeof nm),
+              a->components, (unsigned long long)off);
+      off += 8 + (size_t)a->components * type_size(a->type);
+    }
+    fprintf(f, "    </FieldData>\n");
+  }
+  fprintf(f, "    <Piece NumberOfPoints=\"%zu\" NumberOfCells=\"%zu\">\n",
+          np, nc);
   fprintf(f, "      <PointData>\n");
   for (size_t k = 0; k < d->point_data_count; k++) {
     const ldpmp_vtk_array *a = &d->point_data[k];
@@ -252,6 +271,9 @@ int ldpmp_vtk_write_vtu(const char *path, const ldpmp_vtu_desc *d) {
           (unsigned long long)off);
   fprintf(f, "      </Cells>\n    </Piece>\n  </UnstructuredGrid>\n"
              "  <AppendedData encoding=\"raw\">\n   _");
+  for (size_t k = 0; k < d->field_data_count; k++) {
+    wr_array(&o, &d->field_data[k], 1);
+  }
   for (size_t k = 0; k < d->point_data_count; k++) {
     wr_array(&o, &d->point_data[k], np);
   }
@@ -391,4 +413,158 @@ void ldpmp_pvd_destroy(ldpmp_pvd **p) {
   free((*p)->path);
   free(*p);
   *p = NULL;
+}
+
+/* ------------------------------------------------------------------ vtm */
+
+int ldpmp_vtk_write_vtm(const char *path, const char *const *names,
+                        const char *const *files, size_t count) {
+  if (!path || (count && (!names || !files))) {
+    return LDPMP_ERROR(LDPMP_EINVAL, "vtk: NULL path or block list");
+  }
+  char tmp[4096];
+  int n = snprintf(tmp, sizeof tmp, "%s.tmp.%ld", path, (long)getpid());
+  if (n < 0 || (size_t)n >= sizeof tmp) {
+    return LDPMP_ERROR(LDPMP_EINVAL, "vtk: path too long");
+  }
+  FILE *f = fopen(tmp, "w");
+  if (!f) {
+    return LDPMP_ERROR(LDPMP_EIO, "vtk: cannot create '%s': %s", tmp,
+                       strerror(errno));
+  }
+  fprintf(f, "<?xml version=\"1.0\"?>\n"
+             "<VTKFile type=\"vtkMultiBlockDataSet\" version=\"1.0\">\n"
+             "  <vtkMultiBlockDataSet>\n");
+  for (size_t k = 0; k < count; k++) {
+    char nm[512], fl[2048];
+    fprintf(f, "    <DataSet index=\"%zu\" name=\"%s\" file=\"%s\"/>\n", k,
+            xml_name(names[k], nm, sizeof nm),
+            xml_name(files[k], fl, sizeof fl));
+  }
+  fprintf(f, "  </vtkMultiBlockDataSet>\n</VTKFile>\n");
+  return finish_atomic(f, ferror(f) != 0, tmp, path);
+}
+
+/* ------------------------------------------------ shared-point facets */
+
+typedef struct {
+  int64_t q[3];
+  size_t corner;
+} corner_key;
+
+static int cmp_corner(const void *a, const void *b) {
+  const corner_key *x = a, *y = b;
+  for (int c = 0; c < 3; c++) {
+    if (x->q[c] != y->q[c]) {
+      return x->q[c] < y->q[c] ? -1 : 1;
+    }
+  }
+  return x->corner < y->corner ? -1 : (x->corner > y->corner);
+}
+
+static int same_point(const corner_key *a, const corner_key *b) {
+  return a->q[0] == b->q[0] && a->q[1] == b->q[1] && a->q[2] == b->q[2];
+}
+
+void ldpmp_facet_surface_destroy(ldpmp_facet_surface **s) {
+  if (s && *s) {
+    free((*s)->points);
+    free((*s)->triangles);
+    free((*s)->corner_start);
+    free((*s)->corner_facet);
+    free(*s);
+    *s = NULL;
+  }
+}
+
+int ldpmp_facet_surface_create(const ldpmp_mesh *m, double tol,
+                               ldpmp_facet_surface **out) {
+  if (!m || !out) {
+    return LDPMP_ERROR(LDPMP_EINVAL, "facet surface: NULL argument");
+  }
+  size_t nf = m->facet_count, nc = 3 * nf;
+  double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
+  for (size_t k = 0; k < nc; k++) {
+    for (int c = 0; c < 3; c++) {
+      double x = m->facet_vertices[3 * k + c];
+      if (k == 0 || x < lo[c]) {
+        lo[c] = x;
+      }
+      if (k == 0 || x > hi[c]) {
+        hi[c] = x;
+      }
+    }
+  }
+  if (!(tol > 0)) {
+    double ext = 0;
+    for (int c = 0; c < 3; c++) {
+      ext = fmax(ext, hi[c] - lo[c]);
+    }
+    tol = 1e-9 * (ext > 0 ? ext : 1.0);
+  }
+  ldpmp_facet_surface *s = calloc(1, sizeof *s);
+  corner_key *key = malloc((nc ? nc : 1) * sizeof *key);
+  if (s) {
+    s->facet_count = nf;
+    s->triangles = malloc((nc ? nc : 1) * sizeof *s->triangles);
+    s->corner_facet = malloc((nc ? nc : 1) * sizeof *s->corner_facet);
+    s->points = malloc((nc ? 3 * nc : 1) * sizeof *s->points);
+    s->corner_start = malloc((nc + 1) * sizeof *s->corner_start);
+  }
+  if (!s || !key || !s->triangles || !s->corner_facet || !s->points ||
+      !s->corner_start) {
+    free(key);
+    ldpmp_facet_surface_destroy(&s);
+    return LDPMP_ERROR(LDPMP_ENOMEM, "facet surface: out of memory");
+  }
+  for (size_t k = 0; k < nc; k++) {
+    for (int c = 0; c < 3; c++) {
+      key[k].q[c] =
+          (int64_t)llround((m->facet_vertices[3 * k + c] - lo[c]) / tol);
+    }
+    key[k].corner = k;
+  }
+  qsort(key, nc, sizeof *key, cmp_corner);
+  size_t np = 0;
+  for (size_t r = 0; r < nc; r++) {
+    if (r == 0 || !same_point(&key[r], &key[r - 1])) {
+      memcpy(&s->points[3 * np], &m->facet_vertices[3 * key[r].corner],
+             3 * sizeof(double));
+      s->corner_start[np] = r;
+      np++;
+    }
+    s->triangles[key[r].corner] = np - 1;
+    s->corner_facet[r] = key[r].corner / 3;
+  }
+  s->corner_start[np] = nc;
+  s->point_count = np;
+  free(key);
+  *out = s;
+  return LDPMP_SUCCESS;
+}
+
+void ldpmp_facet_surface_displacement(const ldpmp_facet_surface *s,
+                                      const ldpmp_mesh *m, const double *u,
+                                      double *disp) {
+  for (size_t p = 0; p < s->point_count; p++) {
+    const double *x = &s->points[3 * p];
+    double acc[3] = {0, 0, 0};
+    size_t a = s->corner_start[p], b = s->corner_start[p + 1];
+    for (size_t r = a; r < b; r++) {
+      size_t k = s->corner_facet[r];
+      for (int side = 0; side < 2; side++) {
+        size_t i = m->facet_nodes[2 * k + side];
+        const double *ui = &u[6 * i], *th = &u[6 * i + 3];
+        double d[3] = {x[0] - m->node_x[3 * i], x[1] - m->node_x[3 * i + 1],
+                       x[2] - m->node_x[3 * i + 2]};
+        acc[0] += ui[0] + th[1] * d[2] - th[2] * d[1];
+        acc[1] += ui[1] + th[2] * d[0] - th[0] * d[2];
+        acc[2] += ui[2] + th[0] * d[1] - th[1] * d[0];
+      }
+    }
+    double w = b > a ? 0.5 / (double)(b - a) : 0.0;
+    for (int c = 0; c < 3; c++) {
+      disp[3 * p + c] = w * acc[c];
+    }
+  }
 }
