@@ -76,8 +76,6 @@ def main(argv):
     ax.legend(fontsize=8)
     fig.tight_layout()
     out2 = L.save(fig, prefix + "_stress_strain.png", "facet")
-    print(out1)
-    print(out2)
     return 0
 
 

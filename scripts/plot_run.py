@@ -357,8 +357,6 @@ def main(argv):
     fig = crack_width_figure(plt, run_dir)
     if fig is not None:
         written.append(L.save(fig, os.path.join(out, "crack_widths.png"), kind))
-    for w in written:
-        print(w)
     return 0
 
 

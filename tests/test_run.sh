@@ -71,8 +71,9 @@ import sys, os, xml.etree.ElementTree as ET
 import vtk
 from vtk.util.numpy_support import vtk_to_numpy
 d = sys.argv[1]
-for pvd, fields in (("nodes.pvd", ["displacement", "rotation"]),
-                    ("facets.pvd", ["crack_opening", "damage", "sigma_N", "sigma_T", "eps_V", "creep_strain"])):
+for pvd, fields in (("nodes.pvd", ["displacement_m", "rotation_rad"]),
+                    ("facets.pvd", ["crack_opening_m", "damage", "sigma_N_Pa", "sigma_T_Pa", "eps_V",
+                                    "creep_strain", "nodes", "normal", "area_m2"])):
     sets = ET.parse(os.path.join(d, pvd)).getroot().findall(".//DataSet")
     assert len(sets) == 6, (pvd, len(sets))      # steps 0,2,4,6,8,10
     r = vtk.vtkXMLUnstructuredGridReader()
@@ -85,12 +86,12 @@ for pvd, fields in (("nodes.pvd", ["displacement", "rotation"]),
         assert a is not None, (pvd, f)
     if pvd == "nodes.pvd":
         x = vtk_to_numpy(g.GetPoints().GetData())
-        u = vtk_to_numpy(data.GetArray("displacement"))
+        u = vtk_to_numpy(data.GetArray("displacement_m"))
         top = x[:, 2] > x[:, 2].max() - 1e-9
         bot = x[:, 2] < 1e-9
         assert abs(u[top, 2].mean() - 6e-5) < 1e-12 and abs(u[bot, 2]).max() < 1e-15
     else:
-        assert g.GetNumberOfCells() * 3 == g.GetNumberOfPoints()
+        assert g.GetNumberOfPoints() < g.GetNumberOfCells() * 3   # shared points
         assert float(vtk_to_numpy(data.GetArray("damage")).max()) > 0.0
 print("vtk ok", g.GetNumberOfCells())
 PY

@@ -101,9 +101,12 @@ void ldpmp_log(ldpmp_log_level level, const char *fmt, ...)
 /* --------------------------------------------------------------- progress */
 
 /**
- * Progress reporter for long loops, on stderr: a bar redrawn in place when
- * stderr is a terminal, otherwise a plain line at most every ~10 % (and at
- * least 2 s apart). Silent below LDPMP_LOG_INFO.
+ * Progress reporter for long loops, on stderr: a bar with the caller's note
+ * and an estimate of the time left, redrawn in place when stderr is a
+ * terminal, otherwise a plain line at most every 5 s of wall time (and at
+ * the end). A heartbeat thread adds a line when no update came for 5 s
+ * (a slow step), so a run is never silent for long. Silent below
+ * LDPMP_LOG_INFO.
  */
 typedef struct ldpmp_progress ldpmp_progress;
 int ldpmp_progress_create(const char *label, double total,

@@ -17,6 +17,7 @@
 #include "cli/input_material.h"
 #include "cli/input_run.h"
 #include "cli/plot.h"
+#include "cli/run_output.h"
 #include "ldpmp/csv.h"
 #include "ldpmp/driver.h"
 #include "ldpmp/geometry.h"
@@ -48,6 +49,9 @@ static void usage(FILE *f) {
           "  checkpoint.bin restart point (ldpmp run --restart FILE.cfg)\n"
           "\n"
           "Options:\n"
+          "  -o, --output DIR  results in DIR/<output.name>/ (output.directory)\n"
+          "  --overwrite       delete an earlier run's files in that folder first\n"
+          "                    (without it such a folder is refused)\n"
           "  --restart         continue from the last checkpoint\n"
           "  --stop-after N    stop (with a checkpoint) after step N\n"
           "  --threads N       OpenMP threads of the facet loop\n"
@@ -57,103 +61,6 @@ static void usage(FILE *f) {
           "  -h, --help        this help\n"
           "Exit status: 0 done, 1 the run failed or was interrupted (the last\n"
           "converged state is written), 2 bad usage or input.\n");
-}
-
-static int mkdir_p(const char *path) {
-  char buf[2048];
-  snprintf(buf, sizeof buf, "%s", path);
-  for (char *p = buf + 1; *p; p++) {
-    if (*p == '/') {
-      *p = '\0';
-      if (mkdir(buf, 0777) != 0 && errno != EEXIST) {
-        return LDPMP_ERROR(LDPMP_EIO, "cannot create folder %s: %s", buf,
-                           strerror(errno));
-      }
-      *p = '/';
-    }
-  }
-  if (mkdir(buf, 0777) != 0 && errno != EEXIST) {
-    return LDPMP_ERROR(LDPMP_EIO, "cannot create folder %s: %s", buf,
-                       strerror(errno));
-  }
-  return LDPMP_SUCCESS;
-}
-
-typedef struct {
-  const ldpmp_mesh *mesh;
-  const ldpmp_lattice *lat;
-  const ldpmp_solver *solver;
-  char dir[1100];
-  ldpmp_pvd *pvd_nodes, *pvd_facets;
-  double *buf; /* scratch */
-} vtk_writer;
-
-static int write_vtk(vtk_writer *w, long step, double time) {
-  const ldpmp_mesh *M = w->mesh;
-  size_t nn = M->node_count, nf = M->facet_count;
-  const double *u = ldpmp_solver_displacement(w->solver);
-  double *disp = w->buf, *rot = disp + 3 * nn;
-  for (size_t a = 0; a < nn; a++) {
-    for (int c = 0; c < 3; c++) {
-      disp[3 * a + c] = u[6 * a + c];
-      rot[3 * a + c] = u[6 * a + 3 + c];
-    }
-  }
-  ldpmp_vtk_array pd[] = {
-      {"displacement", LDPMP_VTK_FLOAT64, 3, disp},
-      {"rotation", LDPMP_VTK_FLOAT64, 3, rot},
-      {"radius", LDPMP_VTK_FLOAT64, 1, M->node_radius},
-      {"kind", LDPMP_VTK_UINT8, 1, M->node_kind},
-  };
-  ldpmp_vtu_desc d = {.point_count = nn,
-                      .points = M->node_x,
-                      .cell_count = nn,
-                      .cell_type = LDPMP_VTK_VERTEX,
-                      .connectivity = NULL,
-                      .point_data = pd,
-                      .point_data_count = 4};
-  char name[64], path[1200];
-  snprintf(name, sizeof name, "nodes_%06ld.vtu", step);
-  snprintf(path, sizeof path, "%s/%s", w->dir, name);
-  LDPMP_CHECK(ldpmp_vtk_write_vtu(path, &d));
-  LDPMP_CHECK(ldpmp_pvd_add(w->pvd_nodes, time, 0, name));
-
-  const ldpmp_facet_state *st = ldpmp_lattice_states(w->lat);
-  const double *eps = ldpmp_lattice_committed_strain(w->lat);
-  const double *sig = ldpmp_lattice_committed_stress(w->lat);
-  const ldpmp_material *mat = ldpmp_lattice_material(w->lat);
-  double *crack = rot + 3 * nn, *dmg = crack + nf, *sn = dmg + nf,
-         *stt = sn + nf, *ev = stt + nf, *creep = ev + nf, *en = creep + nf;
-  for (size_t k = 0; k < nf; k++) {
-    crack[k] = ldpmp_facet_crack_opening(&st[k]);
-    dmg[k] = ldpmp_facet_damage(mat, &st[k]);
-    sn[k] = sig[4 * k] + sig[4 * k + 1];
-    stt[k] = hypot(sig[4 * k + 2], sig[4 * k + 3]);
-    ev[k] = eps[4 * k];
-    en[k] = eps[4 * k + 1];
-    creep[k] = ldpmp_facet_creep_strain(&st[k]);
-  }
-  ldpmp_vtk_array cd[] = {
-      {"crack_opening", LDPMP_VTK_FLOAT64, 1, crack},
-      {"damage", LDPMP_VTK_FLOAT64, 1, dmg},
-      {"sigma_N", LDPMP_VTK_FLOAT64, 1, sn},
-      {"sigma_T", LDPMP_VTK_FLOAT64, 1, stt},
-      {"eps_V", LDPMP_VTK_FLOAT64, 1, ev},
-      {"eps_N", LDPMP_VTK_FLOAT64, 1, en},
-      {"creep_strain", LDPMP_VTK_FLOAT64, 1, creep},
-  };
-  ldpmp_vtu_desc df = {.point_count = 3 * nf,
-                       .points = M->facet_vertices,
-                       .cell_count = nf,
-                       .cell_type = LDPMP_VTK_TRIANGLE,
-                       .connectivity = NULL,
-                       .cell_data = cd,
-                       .cell_data_count = 7};
-  snprintf(name, sizeof name, "facets_%06ld.vtu", step);
-  snprintf(path, sizeof path, "%s/%s", w->dir, name);
-  LDPMP_CHECK(ldpmp_vtk_write_vtu(path, &df));
-  LDPMP_CHECK(ldpmp_pvd_add(w->pvd_facets, time, 0, name));
-  return LDPMP_SUCCESS;
 }
 
 /* most extra (scheme statistics) columns of run.csv */
@@ -198,13 +105,91 @@ static int csv_truncate(const char *path, long rows, double *times) {
   return LDPMP_SUCCESS;
 }
 
+static int write_vtk(ldpmp_cli_frames *w, long step, double time) {
+  return ldpmp_cli_frames_write(w, step, time);
+}
+
+/* nominal stress and strain per channel and the crack columns of a row */
+static size_t run_plot_columns(const ldpmp_cli_run_meta *meta,
+                               const ldpmp_mesh *mesh,
+                               const ldpmp_lattice *lat, const double *v,
+                               const double *g, const size_t *ch_dof,
+                               double *row) {
+  size_t q = 0;
+  for (size_t ch = 0; ch < meta->channel_count; ch++) {
+    if (meta->area[ch] > 0) {
+      row[q++] = meta->sign[ch] * g[ch_dof[ch]] / meta->area[ch];
+      row[q++] = meta->sign[ch] * v[ch_dof[ch]] / meta->length[ch];
+    }
+  }
+  ldpmp_cli_crack_stats(mesh, lat, &row[q], &row[q + 1], &row[q + 2]);
+  return q + 3;
+}
+
+/* a displacement-controlled channel that moves without a reaction: nothing
+   holds the specimen against it (e.g. only the loading platen is bonded) */
+typedef struct {
+  int warned;
+  int carried[LDPMP_CHANNEL_MAX]; /* once the reaction was real, a later
+                                     drop is fracture, not a missing support */
+} reaction_check;
+
+static void check_reaction(reaction_check *r, const ldpmp_cli_run_meta *meta,
+                           const ldpmp_run_config *cfg,
+                           const ldpmp_material *mat,
+                           const ldpmp_specimen *spec, const double *v,
+                           const double *g, const size_t *ch_dof) {
+  if (r->warned) {
+    return;
+  }
+  double L = fmax(spec->size[0], fmax(spec->size[1], spec->size[2]));
+  double lmin = fmin(spec->size[0], fmin(spec->size[1], spec->size[2]));
+  for (size_t ch = 0; ch < meta->channel_count; ch++) {
+    if (cfg->loading.channel_force[ch] || cfg->channel_component[ch] > 2) {
+      continue;
+    }
+    /* force the specimen would carry if the motion strained it as a whole:
+       E * (smallest side)^2 * displacement / (largest side) */
+    double scale = mat->E * lmin * lmin * fabs(v[ch_dof[ch]]) / L;
+    if (!(scale > 0)) {
+      continue;
+    }
+    double ratio = fabs(g[ch_dof[ch]]) / scale;
+    if (ratio >= 1e-3) {
+      r->carried[ch] = 1;
+    }
+    if (ratio < 1e-6 && !r->carried[ch]) {
+      static const char *comp[] = {"ux", "uy", "uz"};
+      ldpmp_log_warn("loading.channels.[%zu] (platen %s, %s) moves by %.3g m "
+                     "but its reaction is only %.3g N (%.1e of the %.3g N "
+                     "the specimen would carry if that motion strained it): "
+                     "nothing holds the specimen against this platen; check "
+                     "the boundary (a fixed platen or supports); results "
+                     "are a rigid-body motion",
+                     ch, cfg->channel_platen[ch],
+                     comp[cfg->channel_component[ch]], fabs(v[ch_dof[ch]]),
+                     fabs(g[ch_dof[ch]]), ratio, scale);
+      r->warned = 1;
+      return;
+    }
+  }
+}
+
 /* the CLI's observers of the driver: CSV rows, VTK frames, progress, SIGINT */
 typedef struct {
-  vtk_writer *vw;
+  ldpmp_cli_frames *vw;
   ldpmp_csv *csv;
   size_t nch;
   const size_t *ch_dof;
   ldpmp_progress *prog;
+  long nsteps;
+  const ldpmp_cli_run_meta *meta;
+  const ldpmp_run_config *cfg;
+  const ldpmp_material *mat;
+  const ldpmp_specimen *spec;
+  const ldpmp_mesh *mesh;
+  const ldpmp_lattice *lat;
+  reaction_check react;
 } run_observer;
 
 static int on_row(void *user, ldpmp_driver *d, const ldpmp_driver_row *r) {
@@ -213,7 +198,7 @@ static int on_row(void *user, ldpmp_driver *d, const ldpmp_driver_row *r) {
   ldpmp_solver *solver = ldpmp_driver_solver(d);
   const double *v = ldpmp_solver_ext_values(solver);
   const double *g = ldpmp_solver_ext_forces(solver);
-  double row[64 + RUN_EXTRA_MAX];
+  double row[64 + RUN_EXTRA_MAX + 2 * LDPMP_CHANNEL_MAX + 3];
   size_t q = 0;
   row[q++] = (double)info->step;
   row[q++] = info->time;
@@ -241,6 +226,9 @@ static int on_row(void *user, ldpmp_driver *d, const ldpmp_driver_row *r) {
   for (size_t k = 0; k < r->extra_count && k < RUN_EXTRA_MAX; k++) {
     row[q++] = r->extra_value[k];
   }
+  q += run_plot_columns(o->meta, o->mesh, o->lat, v, g, o->ch_dof, row + q);
+  check_reaction(&o->react, o->meta, o->cfg, o->mat, o->spec, v, g,
+                 o->ch_dof);
   return ldpmp_csv_row(o->csv, row);
 }
 
@@ -252,11 +240,11 @@ static int on_frame(void *user, ldpmp_driver *d, long step, double time) {
 static void on_progress(void *user, ldpmp_driver *d,
                         const ldpmp_step_info *info) {
   (void)d;
-  char note[128];
-  snprintf(note, sizeof note, "t = %.4g s, %d it", info->time,
-           info->iterations);
-  ldpmp_progress_update(((run_observer *)user)->prog, (double)info->step,
-                        note);
+  run_observer *o = user;
+  char note[160];
+  snprintf(note, sizeof note, "step %ld/%ld, t = %.4g s, %d it, %d cuts",
+           info->step, o->nsteps, info->time, info->iterations, info->cuts);
+  ldpmp_progress_update(o->prog, (double)info->step, note);
 }
 
 static int on_stop(void *user) {
@@ -269,17 +257,20 @@ int ldpmp_cmd_run(int argc, char **argv) {
       {"help", no_argument, NULL, 'h'},
       {"help-input", no_argument, NULL, 'H'},
       {"restart", no_argument, NULL, 'r'},
+      {"output", required_argument, NULL, 'o'},
+      {"overwrite", no_argument, NULL, 'O'},
       {"stop-after", required_argument, NULL, 's'},
       {"threads", required_argument, NULL, 't'},
       {"no-plot", no_argument, NULL, 'p'},
       {"quiet", no_argument, NULL, 'q'},
       {"verbose", no_argument, NULL, 'v'},
       {NULL, 0, NULL, 0}};
-  int restart = 0, no_plot = 0, threads = -1;
+  int restart = 0, no_plot = 0, threads = -1, overwrite = 0;
+  const char *out_dir = NULL;
   long stop_after = -1;
   int c;
   optind = 1;
-  while ((c = getopt_long(argc, argv, "hqv", longopts, NULL)) != -1) {
+  while ((c = getopt_long(argc, argv, "hqvo:", longopts, NULL)) != -1) {
     switch (c) {
     case 'h':
       usage(stdout);
@@ -289,6 +280,12 @@ int ldpmp_cmd_run(int argc, char **argv) {
       return LDPMP_EXIT_OK;
     case 'r':
       restart = 1;
+      break;
+    case 'o':
+      out_dir = optarg;
+      break;
+    case 'O':
+      overwrite = 1;
       break;
     case 's':
       stop_after = strtol(optarg, NULL, 10);
@@ -325,7 +322,7 @@ int ldpmp_cmd_run(int argc, char **argv) {
   ldpmp_driver *driver = NULL;
   double *times = NULL;
   ldpmp_csv *csv = NULL;
-  vtk_writer vw;
+  ldpmp_cli_frames vw;
   memset(&vw, 0, sizeof vw);
   static ldpmp_run_config cfg;
   ldpmp_specimen spec;
@@ -351,6 +348,18 @@ int ldpmp_cmd_run(int argc, char **argv) {
   if (threads >= 0) {
     cfg.lattice.threads = threads;
   }
+  if (out_dir) {
+    snprintf(cfg.directory, sizeof cfg.directory, "%s", out_dir);
+  }
+  char dir[1100], path[1300];
+  snprintf(dir, sizeof dir, "%s/%s", cfg.directory, cfg.name);
+  if ((rc = ldpmp_cli_run_dir_check(dir, overwrite, restart)) != 0) {
+    ldpmp_cli_report_error();
+    ldpmp_input_destroy(&in);
+    return ldpmp_cli_exit_code(rc);
+  }
+  ldpmp_cli_run_meta meta;
+  ldpmp_cli_run_meta_init(in, &cfg, &spec, &meta);
 
   /* ---- mesostructure, lattice, boundary conditions */
   ldpmp_geometry_stats gst;
@@ -381,27 +390,7 @@ int ldpmp_cmd_run(int argc, char **argv) {
   }
 
   /* ---- output */
-  char dir[1100], path[1300];
-  snprintf(dir, sizeof dir, "%s/%s", cfg.directory, cfg.name);
-  if ((rc = mkdir_p(dir)) != 0) {
-    goto fail;
-  }
-  snprintf(vw.dir, sizeof vw.dir, "%s", dir);
-  vw.mesh = mesh;
-  vw.lat = lat;
-  vw.solver = solver;
-  vw.buf = malloc((6 * mesh->node_count + 7 * mesh->facet_count + 1) *
-                  sizeof(double));
-  if (!vw.buf) {
-    rc = LDPMP_ERROR(LDPMP_ENOMEM, "out of memory");
-    goto fail;
-  }
-  snprintf(path, sizeof path, "%s/nodes.pvd", dir);
-  if ((rc = ldpmp_pvd_create(path, &vw.pvd_nodes)) != 0) {
-    goto fail;
-  }
-  snprintf(path, sizeof path, "%s/facets.pvd", dir);
-  if ((rc = ldpmp_pvd_create(path, &vw.pvd_facets)) != 0) {
+  if ((rc = ldpmp_cli_run_dir_prepare(dir, overwrite, restart)) != 0) {
     goto fail;
   }
   const char *comp_names[6] = {"ux", "uy", "uz", "rx", "ry", "rz"};
@@ -431,6 +420,22 @@ int ldpmp_cmd_run(int argc, char **argv) {
   for (size_t q = 0; q < sizeof tail / sizeof tail[0]; q++) {
     cols[ncol++] = tail[q];
   }
+  /* the columns of the plots: nominal stress and strain of every channel
+     pushing a whole face along its normal, the cracked facets */
+  static char nomcol[LDPMP_CHANNEL_MAX * 2][96];
+  for (size_t ch = 0; ch < nch; ch++) {
+    if (meta.area[ch] > 0) {
+      snprintf(nomcol[2 * ch], sizeof nomcol[0], "%s_%s_stress_Pa",
+               cfg.channel_platen[ch], comp_names[cfg.channel_component[ch]]);
+      snprintf(nomcol[2 * ch + 1], sizeof nomcol[0], "%s_%s_strain",
+               cfg.channel_platen[ch], comp_names[cfg.channel_component[ch]]);
+      cols[ncol++] = nomcol[2 * ch];
+      cols[ncol++] = nomcol[2 * ch + 1];
+    }
+  }
+  cols[ncol++] = "cracked_facets";
+  cols[ncol++] = "cracked_area_m2";
+  cols[ncol++] = "max_crack_opening_m";
   /* extended DOF of each channel */
   size_t ch_dof[LDPMP_CHANNEL_MAX];
   {
@@ -445,6 +450,21 @@ int ldpmp_cmd_run(int argc, char **argv) {
         }
       }
     }
+  }
+  {
+    const char *dcols[LDPMP_CHANNEL_MAX], *fcols[LDPMP_CHANNEL_MAX];
+    for (size_t ch = 0; ch < nch; ch++) {
+      dcols[ch] = colbuf[2 * ch];
+      fcols[ch] = colbuf[2 * ch + 1];
+    }
+    if ((rc = ldpmp_cli_frames_init(&vw, dir, mesh, lat, solver, nch, ch_dof,
+                                    dcols, fcols)) != 0) {
+      goto fail;
+    }
+  }
+  snprintf(path, sizeof path, "%s/run.json", dir);
+  if ((rc = ldpmp_cli_run_meta_write(path, &meta, &cfg, &spec)) != 0) {
+    goto fail;
   }
   char csv_path[1300], ck_path[1300];
   snprintf(csv_path, sizeof csv_path, "%s/run.csv", dir);
@@ -501,8 +521,13 @@ int ldpmp_cmd_run(int argc, char **argv) {
         }
       }
     }
-  } else if ((rc = ldpmp_csv_open(csv_path, cols, ncol, &csv)) != 0) {
-    goto fail;
+  } else {
+    if ((rc = ldpmp_csv_open(csv_path, cols, ncol, &csv)) != 0) {
+      goto fail;
+    }
+    if ((rc = ldpmp_cli_frames_mesostructure(&vw)) != 0) {
+      goto fail;
+    }
   }
 
   struct sigaction sa, old_sa;
@@ -512,7 +537,17 @@ int ldpmp_cmd_run(int argc, char **argv) {
   sigaction(SIGINT, &sa, &old_sa);
   interrupted = 0;
 
-  run_observer obs = {.vw = &vw, .csv = csv, .nch = nch, .ch_dof = ch_dof};
+  run_observer obs = {.vw = &vw,
+                      .csv = csv,
+                      .nch = nch,
+                      .ch_dof = ch_dof,
+                      .nsteps = nsteps,
+                      .meta = &meta,
+                      .cfg = &cfg,
+                      .mat = &mat,
+                      .spec = &spec,
+                      .mesh = mesh,
+                      .lat = lat};
   ldpmp_progress_create("run", (double)nsteps, &obs.prog);
   ldpmp_driver_callbacks cb = {.user = &obs,
                                .row = on_row,
@@ -565,9 +600,7 @@ fail:
   exit_code = ldpmp_cli_exit_code(rc);
 cleanup:
   ldpmp_csv_close(&csv);
-  ldpmp_pvd_destroy(&vw.pvd_nodes);
-  ldpmp_pvd_destroy(&vw.pvd_facets);
-  free(vw.buf);
+  ldpmp_cli_frames_free(&vw);
   free(times);
   ldpmp_driver_destroy(&driver);
   ldpmp_solver_destroy(&solver);

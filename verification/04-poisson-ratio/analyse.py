@@ -38,7 +38,7 @@ for line in open(os.path.join(out, "runs.txt")):
     r.Update()
     g = r.GetOutput()
     X = vtk_to_numpy(g.GetPoints().GetData())
-    U = vtk_to_numpy(g.GetPointData().GetArray("displacement"))
+    U = vtk_to_numpy(g.GetPointData().GetArray("displacement_m"))
     A = np.c_[np.ones(len(X)), X]
     grad = [np.linalg.lstsq(A, U[:, k], rcond=None)[0][1:] for k in range(3)]
     ezz = disp / LZ

@@ -13,7 +13,7 @@ one() { # one NAME SPLIT NU ALPHA VOLSTRAIN [TIMEOUT_S]
       "$STUDY_SRC/specimen.cfg.in" > "$STUDY_OUT/$1.cfg"
   t0=$(date +%s)
   rc=0
-  timeout "${6:-600}" "$LDPMP" -q run --no-plot "$STUDY_OUT/$1.cfg" > "$STUDY_OUT/$1.log" 2>&1 || rc=$?
+  timeout "${6:-600}" "$LDPMP" -q run --no-plot --overwrite "$STUDY_OUT/$1.cfg" > "$STUDY_OUT/$1.log" 2>&1 || rc=$?
   t1=$(date +%s)
   if [ $rc -eq 0 ]; then
     echo "$1 $2 $3 $4 $5 ok $((t1 - t0))" >> "$runs"

@@ -12,7 +12,7 @@ one() { # one NAME L DMIN DMAX U1 U2 N1 N2 TIMEOUT
       "$STUDY_SRC/prism.cfg.in" > "$STUDY_OUT/$1.cfg"
   t0=$(date +%s)
   rc=0
-  timeout "$9" "$LDPMP" run --no-plot "$STUDY_OUT/$1.cfg" > "$STUDY_OUT/$1.log" 2>&1 || rc=$?
+  timeout "$9" "$LDPMP" run --no-plot --overwrite "$STUDY_OUT/$1.cfg" > "$STUDY_OUT/$1.log" 2>&1 || rc=$?
   t1=$(date +%s)
   # runs.txt: name L exit seconds steps-factor (1: the size series)
   echo "$1 $2 $rc $((t1 - t0)) $(($7 / 12))" >> "$runs"

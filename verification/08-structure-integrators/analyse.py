@@ -135,7 +135,7 @@ try:
         cc.SetInputData(g)
         cc.Update()
         C = vtk_to_numpy(cc.GetOutput().GetPoints().GetData())
-        w = vtk_to_numpy(g.GetCellData().GetArray("crack_opening"))
+        w = vtk_to_numpy(g.GetCellData().GetArray("crack_opening_m"))
         k = np.where(w > 0.1 * W_FT)[0]
         k = k[np.argsort(w[k])]  # widest openings drawn last (on top)
         sc = ax.scatter(C[k, 0] * 1e3, C[k, 2] * 1e3, c=w[k] * 1e6, s=3 + 12 * w[k] / max(w.max(), 1e-30),

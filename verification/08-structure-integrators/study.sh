@@ -11,7 +11,7 @@ one() { # one NAME TEMPLATE INTEGRATOR N1 N GROWTH TIMEOUT
       "$STUDY_SRC/$2.cfg.in" > "$STUDY_OUT/$1.cfg"
   t0=$(date +%s)
   rc=0
-  timeout "$7" "$LDPMP" run --no-plot "$STUDY_OUT/$1.cfg" > "$STUDY_OUT/$1.log" 2>&1 || rc=$?
+  timeout "$7" "$LDPMP" run --no-plot --overwrite "$STUDY_OUT/$1.cfg" > "$STUDY_OUT/$1.log" 2>&1 || rc=$?
   t1=$(date +%s)
   echo "$1 $2 $3 $rc $((t1 - t0))" >> "$runs"
   if [ $rc -eq 124 ]; then

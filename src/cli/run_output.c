@@ -1,0 +1,424 @@
+/* ldpmp run: output folder rule, run.json, crack statistics, VTK frames
+ * and the mesostructure group. */
+#define _POSIX_C_SOURCE 200809L
+#include <dirent.h>
+#include <errno.h>
+#include <fnmatch.h>
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "cli/run_output.h"
+#include "ldpmp/material.h"
+
+/* ------------------------------------------------------ output folder */
+
+/* the files a run writes into its folder (and nothing else is touched) */
+static const char *const run_files[] = {
+    "run.csv",        "run.json",      "nodes.pvd",     "facets.pvd",
+    "nodes_*.vtu",    "facets_*.vtu",  "particles.vtu", "tets.vtu",
+    "facets.vtu",     "mesostructure.vtm", "checkpoint.bin", "curve.png",
+    "compliance.png", "modulus.png",   "damage.png",    "crack_widths.png",
+    "cracks.png",     "*.tmp.*"};
+
+static int is_run_file(const char *name) {
+  for (size_t k = 0; k < sizeof run_files / sizeof run_files[0]; k++) {
+    if (fnmatch(run_files[k], name, 0) == 0) {
+      return 1;
+    }
+  }
+  return 0;
+}
+
+static int mkdir_p(const char *path) {
+  char buf[2048];
+  snprintf(buf, sizeof buf, "%s", path);
+  for (char *p = buf + 1; *p; p++) {
+    if (*p == '/') {
+      *p = '\0';
+      if (mkdir(buf, 0777) != 0 && errno != EEXIST) {
+        return LDPMP_ERROR(LDPMP_EIO, "cannot create folder %s: %s", buf,
+                           strerror(errno));
+      }
+      *p = '/';
+    }
+  }
+  if (mkdir(buf, 0777) != 0 && errno != EEXIST) {
+    return LDPMP_ERROR(LDPMP_EIO, "cannot create folder %s: %s", buf,
+                       strerror(errno));
+  }
+  return LDPMP_SUCCESS;
+}
+
+static int run_dir(const char *dir, int overwrite, int restart, int act) {
+  DIR *d = opendir(dir);
+  if (!d) {
+    return act ? mkdir_p(dir) : LDPMP_SUCCESS;
+  }
+  size_t found = 0, removed = 0;
+  char first[256] = "";
+  int rc = LDPMP_SUCCESS;
+  struct dirent *e;
+  while ((e = readdir(d)) != NULL) {
+    if (!is_run_file(e->d_name)) {
+      continue;
+    }
+    if (!found) {
+      snprintf(first, sizeof first, "%s", e->d_name);
+    }
+    found++;
+    if (act && overwrite && !restart) {
+      char p[2400];
+      snprintf(p, sizeof p, "%s/%s", dir, e->d_name);
+      if (remove(p) != 0) {
+        rc = LDPMP_ERROR(LDPMP_EIO, "--overwrite: cannot remove %s: %s", p,
+                         strerror(errno));
+        break;
+      }
+      removed++;
+    }
+  }
+  closedir(d);
+  if (rc) {
+    return rc;
+  }
+  if (found && !overwrite && !restart) {
+    return LDPMP_ERROR(LDPMP_EINPUT,
+                       "%s holds %zu files of an earlier run (%s, ...); "
+                       "refusing to mix two runs: give --overwrite to "
+                       "delete them first, --restart to continue that run, "
+                       "or another folder (-o DIR or output.name)",
+                       dir, found, first);
+  }
+  if (removed) {
+    ldpmp_log_info("--overwrite: removed %zu files of the earlier run in %s",
+                   removed, dir);
+  }
+  return LDPMP_SUCCESS;
+}
+
+int ldpmp_cli_run_dir_check(const char *dir, int overwrite, int restart) {
+  return run_dir(dir, overwrite, restart, 0);
+}
+
+int ldpmp_cli_run_dir_prepare(const char *dir, int overwrite, int restart) {
+  return run_dir(dir, overwrite, restart, 1);
+}
+
+/* ------------------------------------------------------------ run.json */
+
+void ldpmp_cli_run_meta_init(const ldpmp_input *in, const ldpmp_run_config *cfg,
+                             const ldpmp_specimen *spec,
+                             ldpmp_cli_run_meta *meta) {
+  memset(meta, 0, sizeof *meta);
+  size_t nch = cfg->loading.channel_count;
+  meta->channel_count = nch;
+  size_t np = ldpmp_input_count(in, "boundary.platens");
+  for (size_t ch = 0; ch < nch; ch++) {
+    int c = cfg->channel_component[ch];
+    meta->sign[ch] = 1.0;
+    for (size_t p = 0; p < np; p++) {
+      char key[160];
+      snprintf(key, sizeof key, "boundary.platens.[%zu].name", p);
+      if (strcmp(ldpmp_input_string(in, key), cfg->channel_platen[ch]) != 0) {
+        continue;
+      }
+      snprintf(key, sizeof key, "boundary.platens.[%zu].face", p);
+      const char *face = ldpmp_input_has(in, key) ? ldpmp_input_string(in, key)
+                                                  : NULL;
+      snprintf(key, sizeof key, "boundary.platens.[%zu].band_axis", p);
+      const char *band = ldpmp_input_string(in, key);
+      if (!face || c > 2 || (band && strcmp(band, "none") != 0) ||
+          face[0] - 'x' != c) {
+        break; /* no nominal stress: not a whole face pushed along its
+                  normal */
+      }
+      snprintf(meta->face[ch], sizeof meta->face[ch], "%s", face);
+      meta->sign[ch] = face[1] == '-' ? -1.0 : 1.0;
+      const double *L = spec->size;
+      if (spec->shape == LDPMP_SPECIMEN_CYLINDER) {
+        if (c == 2) {
+          meta->area[ch] = 0.25 * 3.14159265358979323846 * L[0] * L[0];
+          meta->length[ch] = L[2];
+        }
+      } else {
+        meta->area[ch] = L[(c + 1) % 3] * L[(c + 2) % 3];
+        meta->length[ch] = L[c];
+      }
+      break;
+    }
+  }
+  const ldpmp_loading *ld = &cfg->loading;
+  size_t ns = ld->segment_count;
+  int hold = ns >= 2 && ld->channel_value[0][ns - 1] != 0.0 &&
+             ld->channel_value[0][ns - 1] == ld->channel_value[0][ns - 2];
+  if (hold) {
+    meta->kind = ld->channel_force[0] ? "creep" : "relaxation";
+  } else if (nch > 1) {
+    meta->kind = "multiaxial";
+  } else if (meta->area[0] == 0.0) {
+    meta->kind = "bending";
+  } else {
+    meta->kind = meta->sign[0] * ld->channel_value[0][ns - 1] >= 0.0
+                     ? "tension"
+                     : "compression";
+  }
+}
+
+int ldpmp_cli_run_meta_write(const char *path, const ldpmp_cli_run_meta *meta,
+                             const ldpmp_run_config *cfg,
+                             const ldpmp_specimen *spec) {
+  char tmp[1400];
+  snprintf(tmp, sizeof tmp, "%s.tmp.run", path);
+  FILE *f = fopen(tmp, "w");
+  if (!f) {
+    return LDPMP_ERROR(LDPMP_EIO, "cannot write %s: %s", tmp,
+                       strerror(errno));
+  }
+  static const char *shapes[] = {"box", "cylinder", "notched"};
+  static const char *comp[] = {"ux", "uy", "uz", "rx", "ry", "rz"};
+  fprintf(f, "{\n  \"kind\": \"%s\",\n  \"crack_damage\": %g,\n",
+          meta->kind, LDPMP_CLI_CRACK_DAMAGE);
+  fprintf(f,
+          "  \"specimen\": {\"shape\": \"%s\", \"size\": [%.17g, %.17g, "
+          "%.17g], \"notch_width\": %.17g, \"notch_depth\": %.17g},\n",
+          shapes[spec->shape], spec->size[0], spec->size[1], spec->size[2],
+          spec->notch_width, spec->notch_depth);
+  fprintf(f, "  \"channels\": [\n");
+  for (size_t ch = 0; ch < meta->channel_count; ch++) {
+    fprintf(f,
+            "    {\"platen\": \"%s\", \"component\": \"%s\", \"control\": "
+            "\"%s\", \"face\": \"%s\", \"area_m2\": %.17g, \"length_m\": "
+            "%.17g}%s\n",
+            cfg->channel_platen[ch], comp[cfg->channel_component[ch]],
+            cfg->loading.channel_force[ch] ? "force" : "displacement",
+            meta->face[ch], meta->area[ch], meta->length[ch],
+            ch + 1 < meta->channel_count ? "," : "");
+  }
+  fprintf(f, "  ],\n  \"units\": {\"time\": \"s\", \"length\": \"m\", "
+             "\"force\": \"N\", \"stress\": \"Pa\", \"strain\": \"1\"}\n}\n");
+  int bad = ferror(f) != 0;
+  if (fclose(f) != 0 || bad || rename(tmp, path) != 0) {
+    remove(tmp);
+    return LDPMP_ERROR(LDPMP_EIO, "cannot write %s", path);
+  }
+  return LDPMP_SUCCESS;
+}
+
+/* ---------------------------------------------------------- cracks */
+
+void ldpmp_cli_crack_stats(const ldpmp_mesh *mesh, const ldpmp_lattice *lat,
+                           double *count, double *area, double *max_opening) {
+  const ldpmp_facet_state *st = ldpmp_lattice_states(lat);
+  const ldpmp_material *mat = ldpmp_lattice_material(lat);
+  double n = 0, a = 0, w = 0;
+  for (size_t k = 0; k < mesh->facet_count; k++) {
+    double o = ldpmp_facet_crack_opening(&st[k]);
+    w = fmax(w, o);
+    if (ldpmp_facet_damage(mat, &st[k]) >= LDPMP_CLI_CRACK_DAMAGE) {
+      n += 1;
+      a += mesh->facet_area[k];
+    }
+  }
+  *count = n;
+  *area = a;
+  *max_opening = w;
+}
+
+/* ------------------------------------------------------------ frames */
+
+int ldpmp_cli_frames_init(ldpmp_cli_frames *w, const char *dir,
+                          const ldpmp_mesh *mesh, const ldpmp_lattice *lat,
+                          const ldpmp_solver *solver, size_t channel_count,
+                          const size_t *ch_dof, const char *const *disp_cols,
+                          const char *const *force_cols) {
+  memset(w, 0, sizeof *w);
+  snprintf(w->dir, sizeof w->dir, "%s", dir);
+  w->mesh = mesh;
+  w->lat = lat;
+  w->solver = solver;
+  w->channel_count = channel_count;
+  for (size_t ch = 0; ch < channel_count; ch++) {
+    w->ch_dof[ch] = ch_dof[ch];
+    snprintf(w->ch_disp[ch], sizeof w->ch_disp[ch], "%s", disp_cols[ch]);
+    snprintf(w->ch_force[ch], sizeof w->ch_force[ch], "%s", force_cols[ch]);
+  }
+  LDPMP_CHECK(ldpmp_facet_surface_create(mesh, 0.0, &w->surface));
+  size_t nn = mesh->node_count, nf = mesh->facet_count;
+  size_t np = w->surface->point_count;
+  size_t nbuf = 6 * nn + 3 * np + 8 * nf + 2 * nf + nn + 1;
+  w->buf = malloc(nbuf * sizeof(double));
+  if (!w->buf) {
+    return LDPMP_ERROR(LDPMP_ENOMEM, "out of memory for the VTK output");
+  }
+  char path[1300];
+  snprintf(path, sizeof path, "%s/nodes.pvd", dir);
+  LDPMP_CHECK(ldpmp_pvd_create(path, &w->pvd_nodes));
+  snprintf(path, sizeof path, "%s/facets.pvd", dir);
+  LDPMP_CHECK(ldpmp_pvd_create(path, &w->pvd_facets));
+  return LDPMP_SUCCESS;
+}
+
+void ldpmp_cli_frames_free(ldpmp_cli_frames *w) {
+  ldpmp_pvd_destroy(&w->pvd_nodes);
+  ldpmp_pvd_destroy(&w->pvd_facets);
+  ldpmp_facet_surface_destroy(&w->surface);
+  free(w->buf);
+  w->buf = NULL;
+}
+
+int ldpmp_cli_frames_write(ldpmp_cli_frames *w, long step, double time) {
+  const ldpmp_mesh *M = w->mesh;
+  size_t nn = M->node_count, nf = M->facet_count;
+  size_t np = w->surface->point_count;
+  const double *u = ldpmp_solver_displacement(w->solver);
+  const double *v = ldpmp_solver_ext_values(w->solver);
+  const double *g = ldpmp_solver_ext_forces(w->solver);
+  double *disp = w->buf, *rot = disp + 3 * nn, *sdisp = rot + 3 * nn;
+  double *crack = sdisp + 3 * np, *dmg = crack + nf, *sn = dmg + nf,
+         *stt = sn + nf, *ev = stt + nf, *en = ev + nf, *creep = en + nf;
+  for (size_t a = 0; a < nn; a++) {
+    for (int c = 0; c < 3; c++) {
+      disp[3 * a + c] = u[6 * a + c];
+      rot[3 * a + c] = u[6 * a + 3 + c];
+    }
+  }
+  ldpmp_facet_surface_displacement(w->surface, M, u, sdisp);
+
+  /* field data: time, step and the applied controls and their reactions */
+  double tstep = (double)step;
+  ldpmp_vtk_array fd[2 + 2 * LDPMP_CHANNEL_MAX];
+  size_t nfd = 0;
+  fd[nfd++] = (ldpmp_vtk_array){"TimeValue", LDPMP_VTK_FLOAT64, 1, &time};
+  fd[nfd++] = (ldpmp_vtk_array){"step", LDPMP_VTK_FLOAT64, 1, &tstep};
+  for (size_t ch = 0; ch < w->channel_count; ch++) {
+    fd[nfd++] = (ldpmp_vtk_array){w->ch_disp[ch], LDPMP_VTK_FLOAT64, 1,
+                                  &v[w->ch_dof[ch]]};
+    fd[nfd++] = (ldpmp_vtk_array){w->ch_force[ch], LDPMP_VTK_FLOAT64, 1,
+                                  &g[w->ch_dof[ch]]};
+  }
+
+  ldpmp_vtk_array pd[] = {
+      {"displacement_m", LDPMP_VTK_FLOAT64, 3, disp},
+      {"rotation_rad", LDPMP_VTK_FLOAT64, 3, rot},
+      {"radius_m", LDPMP_VTK_FLOAT64, 1, M->node_radius},
+      {"kind", LDPMP_VTK_UINT8, 1, M->node_kind},
+  };
+  ldpmp_vtu_desc d = {.point_count = nn,
+                      .points = M->node_x,
+                      .cell_count = nn,
+                      .cell_type = LDPMP_VTK_VERTEX,
+                      .point_data = pd,
+                      .point_data_count = 4,
+                      .field_data = fd,
+                      .field_data_count = nfd};
+  char name[64], path[1200];
+  snprintf(name, sizeof name, "nodes_%06ld.vtu", step);
+  snprintf(path, sizeof path, "%s/%s", w->dir, name);
+  LDPMP_CHECK(ldpmp_vtk_write_vtu(path, &d));
+  LDPMP_CHECK(ldpmp_pvd_add(w->pvd_nodes, time, 0, name));
+
+  const ldpmp_facet_state *st = ldpmp_lattice_states(w->lat);
+  const double *eps = ldpmp_lattice_committed_strain(w->lat);
+  const double *sig = ldpmp_lattice_committed_stress(w->lat);
+  const ldpmp_material *mat = ldpmp_lattice_material(w->lat);
+  for (size_t k = 0; k < nf; k++) {
+    crack[k] = ldpmp_facet_crack_opening(&st[k]);
+    dmg[k] = ldpmp_facet_damage(mat, &st[k]);
+    sn[k] = sig[4 * k] + sig[4 * k + 1];
+    stt[k] = hypot(sig[4 * k + 2], sig[4 * k + 3]);
+    ev[k] = eps[4 * k];
+    en[k] = eps[4 * k + 1];
+    creep[k] = ldpmp_facet_creep_strain(&st[k]);
+  }
+  ldpmp_vtk_array spd[] = {{"displacement_m", LDPMP_VTK_FLOAT64, 3, sdisp}};
+  ldpmp_vtk_array cd[] = {
+      {"crack_opening_m", LDPMP_VTK_FLOAT64, 1, crack},
+      {"damage", LDPMP_VTK_FLOAT64, 1, dmg},
+      {"sigma_N_Pa", LDPMP_VTK_FLOAT64, 1, sn},
+      {"sigma_T_Pa", LDPMP_VTK_FLOAT64, 1, stt},
+      {"eps_V", LDPMP_VTK_FLOAT64, 1, ev},
+      {"eps_N", LDPMP_VTK_FLOAT64, 1, en},
+      {"creep_strain", LDPMP_VTK_FLOAT64, 1, creep},
+      {"nodes", LDPMP_VTK_SIZE, 2, M->facet_nodes},
+      {"normal", LDPMP_VTK_FLOAT64, 3, M->facet_n},
+      {"area_m2", LDPMP_VTK_FLOAT64, 1, M->facet_area},
+  };
+  ldpmp_vtu_desc df = {.point_count = np,
+                       .points = w->surface->points,
+                       .cell_count = nf,
+                       .cell_type = LDPMP_VTK_TRIANGLE,
+                       .connectivity = w->surface->triangles,
+                       .point_data = spd,
+                       .point_data_count = 1,
+                       .cell_data = cd,
+                       .cell_data_count = sizeof cd / sizeof cd[0],
+                       .field_data = fd,
+                       .field_data_count = nfd};
+  snprintf(name, sizeof name, "facets_%06ld.vtu", step);
+  snprintf(path, sizeof path, "%s/%s", w->dir, name);
+  LDPMP_CHECK(ldpmp_vtk_write_vtu(path, &df));
+  LDPMP_CHECK(ldpmp_pvd_add(w->pvd_facets, time, 0, name));
+  return LDPMP_SUCCESS;
+}
+
+int ldpmp_cli_frames_mesostructure(ldpmp_cli_frames *w) {
+  const ldpmp_mesh *m = w->mesh;
+  size_t nn = m->node_count, nt = m->tet_count, nf = m->facet_count;
+  size_t nmax = nn > nt ? nn : nt;
+  size_t *ids = malloc((nmax ? nmax : 1) * sizeof *ids);
+  if (!ids) {
+    return LDPMP_ERROR(LDPMP_ENOMEM, "out of memory for the VTK output");
+  }
+  for (size_t i = 0; i < nmax; i++) {
+    ids[i] = i;
+  }
+  char path[1300];
+  int rc;
+  ldpmp_vtk_array pd[] = {{"radius_m", LDPMP_VTK_FLOAT64, 1, m->node_radius},
+                          {"kind", LDPMP_VTK_UINT8, 1, m->node_kind},
+                          {"cell_volume_m3", LDPMP_VTK_FLOAT64, 1,
+                           m->cell_volume},
+                          {"node_id", LDPMP_VTK_SIZE, 1, ids}};
+  ldpmp_vtu_desc d = {.point_count = nn, .points = m->node_x,
+                      .cell_count = nn, .cell_type = LDPMP_VTK_VERTEX,
+                      .point_data = pd, .point_data_count = 4};
+  snprintf(path, sizeof path, "%s/particles.vtu", w->dir);
+  rc = ldpmp_vtk_write_vtu(path, &d);
+  if (!rc) {
+    ldpmp_vtk_array cd[] = {{"volume_m3", LDPMP_VTK_FLOAT64, 1, m->tet_volume},
+                            {"tet_id", LDPMP_VTK_SIZE, 1, ids}};
+    ldpmp_vtu_desc td = {.point_count = nn, .points = m->node_x,
+                         .cell_count = nt, .cell_type = LDPMP_VTK_TETRA,
+                         .connectivity = m->tet_nodes, .cell_data = cd,
+                         .cell_data_count = 2};
+    snprintf(path, sizeof path, "%s/tets.vtu", w->dir);
+    rc = ldpmp_vtk_write_vtu(path, &td);
+  }
+  if (!rc) {
+    ldpmp_vtk_array cd[] = {
+        {"nodes", LDPMP_VTK_SIZE, 2, m->facet_nodes},
+        {"normal", LDPMP_VTK_FLOAT64, 3, m->facet_n},
+        {"area_m2", LDPMP_VTK_FLOAT64, 1, m->facet_area},
+        {"projected_area_m2", LDPMP_VTK_FLOAT64, 1, m->facet_proj_area},
+        {"length_m", LDPMP_VTK_FLOAT64, 1, m->facet_length}};
+    ldpmp_vtu_desc fd = {.point_count = w->surface->point_count,
+                         .points = w->surface->points,
+                         .cell_count = nf, .cell_type = LDPMP_VTK_TRIANGLE,
+                         .connectivity = w->surface->triangles,
+                         .cell_data = cd, .cell_data_count = 5};
+    snprintf(path, sizeof path, "%s/facets.vtu", w->dir);
+    rc = ldpmp_vtk_write_vtu(path, &fd);
+  }
+  free(ids);
+  if (!rc) {
+    const char *names[] = {"particles", "facets", "tetrahedra"};
+    const char *files[] = {"particles.vtu", "facets.vtu", "tets.vtu"};
+    snprintf(path, sizeof path, "%s/mesostructure.vtm", w->dir);
+    rc = ldpmp_vtk_write_vtm(path, names, files, 3);
+  }
+  return rc;
+}

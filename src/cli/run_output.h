@@ -1,0 +1,88 @@
+/* ldpmp run: what a run writes besides the solver's own state: the output
+ * folder rule, run.json (test kind, loaded areas and gauge lengths), the
+ * nominal stress/strain and crack columns of run.csv, the VTK frames
+ * (particles; facets on shared points with node ids, normals, areas and a
+ * displacement for Warp By Vector; per-frame field data) and the
+ * mesostructure group (mesostructure.vtm). */
+#ifndef LDPMP_CLI_RUN_OUTPUT_H
+#define LDPMP_CLI_RUN_OUTPUT_H
+
+#include "cli/input_run.h"
+#include "ldpmp/input.h"
+#include "ldpmp/lattice.h"
+#include "ldpmp/mesh.h"
+#include "ldpmp/solver.h"
+#include "ldpmp/vtk.h"
+
+/** Facet damage from which a facet counts as cracked (run.csv, cracks.png,
+ *  ParaView script): it has lost 95 % of its strength. */
+#define LDPMP_CLI_CRACK_DAMAGE 0.95
+
+/**
+ * The output folder rule. A folder holding files of an earlier run (run.csv,
+ * .pvd/.vtu series, checkpoint, plots) is refused (LDPMP_EINPUT, exit 2)
+ * unless @p overwrite (those files are deleted first, nothing else) or
+ * @p restart (the run continues its own files). Creates the folder.
+ */
+int ldpmp_cli_run_dir_prepare(const char *dir, int overwrite, int restart);
+/** The refusal of ldpmp_cli_run_dir_prepare alone (nothing is touched), so
+ *  a run is refused before its mesostructure is generated. */
+int ldpmp_cli_run_dir_check(const char *dir, int overwrite, int restart);
+
+/** Per channel: nominal stress and strain scales and the kind of test. */
+typedef struct {
+  size_t channel_count;
+  double area[LDPMP_CHANNEL_MAX];   /**< loaded area (m^2); 0: no nominal
+                                         stress (band platen, rotation) */
+  double length[LDPMP_CHANNEL_MAX]; /**< gauge length (m) */
+  double sign[LDPMP_CHANNEL_MAX];   /**< +1 on a "+" face, -1 on a "-" face:
+                                         tension positive */
+  char face[LDPMP_CHANNEL_MAX][4];
+  const char *kind; /**< tension, compression, creep, relaxation, bending,
+                         multiaxial */
+} ldpmp_cli_run_meta;
+
+/** Fill @p meta from the validated input. */
+void ldpmp_cli_run_meta_init(const ldpmp_input *in, const ldpmp_run_config *cfg,
+                             const ldpmp_specimen *spec,
+                             ldpmp_cli_run_meta *meta);
+/** Write run.json (kind, specimen, channels with area and length, crack
+ *  threshold, column units) to @p path. */
+int ldpmp_cli_run_meta_write(const char *path, const ldpmp_cli_run_meta *meta,
+                             const ldpmp_run_config *cfg,
+                             const ldpmp_specimen *spec);
+
+/** Cracked facets (damage >= LDPMP_CLI_CRACK_DAMAGE) of the committed state:
+ *  count, total area (m^2) and the largest crack opening of all facets (m). */
+void ldpmp_cli_crack_stats(const ldpmp_mesh *mesh, const ldpmp_lattice *lat,
+                           double *count, double *area, double *max_opening);
+
+/** Writer of the VTK frames of a run. */
+typedef struct {
+  const ldpmp_mesh *mesh;
+  const ldpmp_lattice *lat;
+  const ldpmp_solver *solver;
+  char dir[1100];
+  ldpmp_pvd *pvd_nodes, *pvd_facets;
+  ldpmp_facet_surface *surface;
+  size_t channel_count;
+  size_t ch_dof[LDPMP_CHANNEL_MAX];
+  char ch_disp[LDPMP_CHANNEL_MAX][96], ch_force[LDPMP_CHANNEL_MAX][96];
+  double *buf; /* scratch */
+} ldpmp_cli_frames;
+
+/** Set up the writer (surface, .pvd collections; names of the channel
+ *  columns for the field data). */
+int ldpmp_cli_frames_init(ldpmp_cli_frames *w, const char *dir,
+                          const ldpmp_mesh *mesh, const ldpmp_lattice *lat,
+                          const ldpmp_solver *solver, size_t channel_count,
+                          const size_t *ch_dof, const char *const *disp_cols,
+                          const char *const *force_cols);
+/** Write nodes_<step>.vtu and facets_<step>.vtu and add them to the .pvd. */
+int ldpmp_cli_frames_write(ldpmp_cli_frames *w, long step, double time);
+/** Write particles.vtu, tets.vtu, facets.vtu (reference) and
+ *  mesostructure.vtm grouping them. */
+int ldpmp_cli_frames_mesostructure(ldpmp_cli_frames *w);
+void ldpmp_cli_frames_free(ldpmp_cli_frames *w);
+
+#endif
