@@ -118,7 +118,7 @@ def time_unit(tmax):
 def axes_record(fig):
     rec = []
     for ax in fig.get_axes():
-        if ax.get_label() == "<colorbar>":
+        if ax.get_label() in ("<colorbar>", "colorbar"):
             rec.append({"colorbar": ax.get_ylabel() or ax.get_xlabel()})
             continue
         r = {"title": ax.get_title(), "xlabel": ax.get_xlabel(),

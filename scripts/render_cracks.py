@@ -119,7 +119,7 @@ def main(argv):
         pc = Poly3DCollection(polys, facecolors=cmap(norm(wsel)),
                               edgecolors="none", alpha=0.9)
         ax.add_collection3d(pc)
-        cax = fig.add_axes([0.2, 0.07, 0.6, 0.025])
+        cax = fig.add_axes([0.2, 0.07, 0.6, 0.025], label="colorbar")
         sm = mpl.cm.ScalarMappable(norm=norm, cmap=cmap)
         sm.set_array([])
         fig.colorbar(sm, cax=cax, orientation="horizontal",
