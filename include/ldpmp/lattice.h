@@ -144,6 +144,12 @@ int ldpmp_lattice_evaluate(ldpmp_lattice *lat, const double *u, double dt,
                            ldpmp_tangent_kind tangent, double *f_int,
                            double *kvalues, ldpmp_lattice_stats *stats);
 
+/** Environmental shift of the facet law for the following evaluations
+ *  (ldpmp_facet_integrator_set_environment on every thread's workspace):
+ *  relaxation times theta_mu / rate_factor, Eyring sigma_D0. */
+int ldpmp_lattice_set_environment(ldpmp_lattice *lat, double rate_factor,
+                                  double sigma_D0);
+
 /** Accept the last trial evaluation as the converged state at u. */
 void ldpmp_lattice_commit(ldpmp_lattice *lat, const double *u);
 

@@ -11,6 +11,7 @@
 #include "ldpmp/input.h"
 #include "ldpmp/mesh.h"
 #include "ldpmp/material.h"
+#include "ldpmp/shift.h"
 #include "ldpmp/geometry.h"
 #include "ldpmp/vtk.h"
 #include "ldpmp/lattice.h"

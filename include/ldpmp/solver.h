@@ -23,6 +23,7 @@
 #include <stddef.h>
 #include "ldpmp/core.h"
 #include "ldpmp/lattice.h"
+#include "ldpmp/shift.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -220,6 +221,10 @@ int ldpmp_solver_solve(ldpmp_solver *s, double t0, double t1,
                        ldpmp_solve_stats *st);
 /** Commit the trial state of the last successful solve, at time @p t1. */
 void ldpmp_solver_accept(ldpmp_solver *s, double t1);
+/** Temperature / humidity environment of the run (NULL: none; must
+ *  outlive the solver): every solve on [t0, t1] first sets the facet law's
+ *  shift factors from ldpmp_environment_step. */
+void ldpmp_solver_set_environment(ldpmp_solver *s, const ldpmp_environment *env);
 /** Committed time (s) and cumulative external work (J). */
 double ldpmp_solver_time(const ldpmp_solver *s);
 double ldpmp_solver_external_work(const ldpmp_solver *s);

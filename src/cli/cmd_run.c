@@ -13,6 +13,7 @@
 #include <sys/types.h>
 
 #include "cli/commands.h"
+#include "cli/input_environment.h"
 #include "cli/input_geometry.h"
 #include "cli/input_material.h"
 #include "cli/input_run.h"
@@ -331,6 +332,7 @@ int ldpmp_cmd_run(int argc, char **argv) {
   ldpmp_specimen spec;
   ldpmp_particles_options popt;
   ldpmp_material mat;
+  static ldpmp_environment env;
 
   /* ---- all input checks before any work */
   rc = ldpmp_input_open(file, ldpmp_schema_run, &in);
@@ -342,6 +344,9 @@ int ldpmp_cmd_run(int argc, char **argv) {
   }
   if (!rc) {
     rc = ldpmp_cli_read_run(in, &cfg);
+  }
+  if (!rc) {
+    rc = ldpmp_cli_read_environment(in, &mat, &env);
   }
   if (rc) {
     ldpmp_cli_report_error();
@@ -390,6 +395,9 @@ int ldpmp_cmd_run(int argc, char **argv) {
       rc = ldpmp_input_error(in, "boundary", "%s", msg);
     }
     goto fail;
+  }
+  if (ldpmp_environment_active(&env)) {
+    ldpmp_solver_set_environment(solver, &env);
   }
 
   /* ---- output */

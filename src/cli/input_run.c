@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cli/input_environment.h"
 #include "cli/input_geometry.h"
 #include "cli/input_material.h"
 #include "cli/input_run.h"
@@ -169,6 +170,10 @@ const ldpmp_key ldpmp_schema_run[] = {
     {.name = "material", .type = LDPMP_KEY_GROUP,
      .children = ldpmp_schema_material, .required = 1,
      .doc = "facet material law"},
+    {.name = "environment", .type = LDPMP_KEY_GROUP,
+     .children = ldpmp_schema_environment,
+     .doc = "temperature and humidity histories and the temperature shift "
+            "law of the relaxation times"},
     {.name = "boundary", .type = LDPMP_KEY_GROUP,
      .children = ldpmp_schema_boundary, .required = 1,
      .doc = "supports and platens"},

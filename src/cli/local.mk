@@ -5,7 +5,8 @@
 ldpmp_SOURCES += src/cli/main.c src/cli/commands.h src/cli/plot.c \
 	src/cli/plot.h src/cli/cmd_mesh.c src/cli/input_geometry.c \
 	src/cli/input_geometry.h src/cli/cmd_run.c src/cli/input_run.c \
-	src/cli/input_run.h src/cli/run_output.c src/cli/run_output.h
+	src/cli/input_run.h src/cli/run_output.c src/cli/run_output.h \
+	src/cli/input_environment.c src/cli/input_environment.h
 dist_pkgdata_SCRIPTS += scripts/plot_psd.py scripts/plot_run.py \
 	scripts/render_cracks.py scripts/plot_facet.py scripts/ldpmp_plotlib.py scripts/ldpmp_paraview.py
 TESTS += tests/test_cli.sh tests/test_input_docs.sh tests/test_vtk_mesh.py \

@@ -19,6 +19,7 @@
 #endif
 
 #include "lattice/lattice_impl.h"
+#include "ldpmp/shift.h"
 
 void ldpmp_lattice_options_defaults(ldpmp_lattice_options *o) {
   memset(o, 0, sizeof *o);
@@ -341,6 +342,18 @@ int ldpmp_lattice_create(const ldpmp_mesh *mesh, const ldpmp_material *mat,
 fail:
   ldpmp_lattice_destroy(&L);
   return rc;
+}
+
+int ldpmp_lattice_set_environment(ldpmp_lattice *lat, double rate_factor,
+                                  double sigma_D0) {
+  for (int t = 0; t < lat->threads; t++) {
+    int rc = ldpmp_facet_integrator_set_environment(lat->work[t], rate_factor,
+                                                    sigma_D0);
+    if (rc) {
+      return rc;
+    }
+  }
+  return LDPMP_SUCCESS;
 }
 
 size_t ldpmp_lattice_dof_count(const ldpmp_lattice *lat) {

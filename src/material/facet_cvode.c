@@ -47,7 +47,7 @@ static int rhs_fn(sunrealtype t, N_Vector y, N_Vector ydot, void *user) {
   double *yv = N_VGetArrayPointer(y), *yd = N_VGetArrayPointer(ydot);
   int rc = 0;
   if (ws->nchain > 0) {
-    rc = ldpmp_facet_chain_rhs(ws->m, t, yv, ws->eps_D0, ws->rate, yd);
+    rc = ldpmp_facet_chain_rhs(ws->w->m, t, yv, ws->eps_D0, ws->rate, yd);
   }
   if (rc == 0 && ws->overstress) {
     double phi = ldpmp_facet_overstress(ws->w, ws->step, t, yv, NULL);
@@ -71,7 +71,7 @@ static int jac_fn(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J,
   (void)t2;
   (void)t3;
   if (nc > 0) {
-    rc = ldpmp_facet_chain_jac(ws->m, t, yv, ws->eps_D0, ws->rate, ws->jac);
+    rc = ldpmp_facet_chain_jac(ws->w->m, t, yv, ws->eps_D0, ws->rate, ws->jac);
     if (rc != 0) {
       return rc;
     }

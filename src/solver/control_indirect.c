@@ -232,6 +232,10 @@ static int bordered(ldpmp_solver *s, double t0, double t1, const double *c,
 int ldpmp_solver_solve_indirect(ldpmp_solver *s, double t0, double t1,
                                 const double *c, double m_target,
                                 double *lambda, ldpmp_solve_stats *st) {
+  int rce = ldpmp_solver_apply_environment(s, t0, t1);
+  if (rce) {
+    return rce;
+  }
   double *P = malloc((3 * s->next + 2 * s->nred + s->ndof + 1) *
                      sizeof(double));
   if (!P) {

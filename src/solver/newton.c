@@ -131,6 +131,10 @@ int ldpmp_solver_solve(ldpmp_solver *s, double t0, double t1,
   double *res_out = &st->residual;
   ldpmp_lattice_stats *acc = &st->lattice;
   double dt = t1 - t0;
+  int rce = ldpmp_solver_apply_environment(s, t0, t1);
+  if (rce) {
+    return rce;
+  }
   memcpy(s->v_trial, s->v, s->next * sizeof(double));
   set_prescribed(s, t1, s->v_trial, NULL);
   int full = s->opt.newton == LDPMP_NEWTON_FULL;

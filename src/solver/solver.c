@@ -340,6 +340,21 @@ fail:
   return rc;
 }
 
+void ldpmp_solver_set_environment(ldpmp_solver *s,
+                                  const ldpmp_environment *env) {
+  s->env = env;
+}
+
+int ldpmp_solver_apply_environment(ldpmp_solver *s, double t0, double t1) {
+  double g, sD0;
+  int rc;
+  if (s->env == NULL) {
+    return LDPMP_SUCCESS;
+  }
+  rc = ldpmp_environment_step(s->env, t0, t1, &g, &sD0);
+  return rc ? rc : ldpmp_lattice_set_environment(s->lat, g, sD0);
+}
+
 double ldpmp_solver_time(const ldpmp_solver *s) { return s->time; }
 double ldpmp_solver_external_work(const ldpmp_solver *s) {
   return s->external_work;

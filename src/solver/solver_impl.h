@@ -61,6 +61,7 @@ struct ldpmp_solver {
   double force_floor;
   double time; /* committed */
   double external_work;
+  const ldpmp_environment *env; /* NULL: no environmental shift */
 };
 
 /* solver.c: u = T v, g = T^T f and the factorisation of the reduced
@@ -68,5 +69,9 @@ struct ldpmp_solver {
 void ldpmp_solver_expand_(const ldpmp_solver *s, const double *v, double *u);
 void ldpmp_solver_contract_(const ldpmp_solver *s, const double *f, double *g);
 int ldpmp_solver_factorize_(ldpmp_solver *s);
+
+/* Set the facet law's environmental shift factors of the interval
+ * [t0, t1] on the lattice (no-op without an environment). solver.c */
+int ldpmp_solver_apply_environment(ldpmp_solver *s, double t0, double t1);
 
 #endif
