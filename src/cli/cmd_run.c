@@ -486,6 +486,10 @@ int ldpmp_cmd_run(int argc, char **argv) {
   dopt.output_every = cfg.vtk_every;
   dopt.checkpoint_every = cfg.checkpoint_every;
   dopt.checkpoint_path = ck_path;
+  if ((rc = ldpmp_cli_build_scheme(in, mesh, &cfg, solver, &dopt.scheme)) !=
+      0) {
+    goto fail;
+  }
   if ((rc = ldpmp_driver_create(&dopt, &driver)) != 0) {
     goto fail;
   }

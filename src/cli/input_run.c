@@ -90,6 +90,57 @@ static const ldpmp_key channel_keys[] = {
             "within a segment): m, rad, N or N m"},
     {.name = NULL}};
 
+static const ldpmp_key measure_set_keys[] = {
+    SELECTOR_KEYS
+    {.name = NULL}};
+
+static const ldpmp_key measure_keys[] = {
+    {.name = "a", .type = LDPMP_KEY_GROUP, .children = measure_set_keys,
+     .doc = "first node set (face or nearest, as boundary selectors); the "
+            "measure subtracts its mean displacement (omit: absolute "
+            "displacement of set b)"},
+    {.name = "b", .type = LDPMP_KEY_GROUP, .children = measure_set_keys,
+     .required = 1, .doc = "second node set (face or nearest)"},
+    {.name = "component", .type = LDPMP_KEY_ENUM, .choices = "ux|uy|uz",
+     .required = 1, .doc = "displacement component measured"},
+    {.name = NULL}};
+
+static const ldpmp_key indirect_keys[] = {
+    {.name = "measure", .type = LDPMP_KEY_GROUP, .children = measure_keys,
+     .required = 1,
+     .doc = "controlled measure m = mean over b minus mean over a of the "
+            "component (an extensometer, a crack-mouth opening)"},
+    {.name = "target", .type = LDPMP_KEY_REAL, .unit = "m", .required = 1,
+     .doc = "the run ends when the measure reaches this value (its sign "
+            "is the direction)"},
+    {.name = "increment", .type = LDPMP_KEY_REAL, .unit = "m", .required = 1,
+     .range = "(0, inf)", .doc = "measure increment of the first step"},
+    {.name = "min_increment", .type = LDPMP_KEY_REAL, .unit = "m", .def = "0",
+     .range = "[0, inf)",
+     .doc = "smallest increment after cuts; 0: increment / 2^max_cuts"},
+    {.name = "max_increment", .type = LDPMP_KEY_REAL, .unit = "m", .def = "0",
+     .range = "[0, inf)",
+     .doc = "largest increment after growth; 0: increment (bounds the "
+            "predictor's overshoot near a peak, docs/formulation.md)"},
+    {.name = "growth", .type = LDPMP_KEY_REAL, .def = "1.5",
+     .range = "(1, 10]",
+     .doc = "increment factor after an easy step (divisor after a cut)"},
+    {.name = "easy_iterations", .type = LDPMP_KEY_INT, .def = "4",
+     .range = "[0, 1000]",
+     .doc = "a step converged in at most this many Newton iterations and "
+            "without a cut grows the next increment"},
+    {.name = "max_steps", .type = LDPMP_KEY_INT, .def = "0",
+     .range = "[0, inf)", .doc = "stop after this many steps (0: no limit)"},
+    {.name = "switch_dissipation", .type = LDPMP_KEY_REAL, .unit = "J",
+     .def = "-1",
+     .doc = ">= 0: start under load control along the pattern and switch to "
+            "the measure once the dissipated energy exceeds this (or load "
+            "control fails to converge); < 0: the measure from the start"},
+    {.name = "lambda_increment", .type = LDPMP_KEY_REAL, .def = "0.05",
+     .range = "(0, inf)",
+     .doc = "load-factor step under load control before the switch"},
+    {.name = NULL}};
+
 const ldpmp_key ldpmp_schema_loading[] = {
     {.name = "segments", .type = LDPMP_KEY_LIST, .children = segment_keys,
      .required = 1, .min_count = 1, .max_count = LDPMP_SEGMENT_MAX,
@@ -98,6 +149,13 @@ const ldpmp_key ldpmp_schema_loading[] = {
      .required = 1, .min_count = 1, .max_count = LDPMP_CHANNEL_MAX,
      .doc = "loaded platen components and their histories (two for "
             "biaxial loading)"},
+    {.name = "indirect", .type = LDPMP_KEY_GROUP, .children = indirect_keys,
+     .doc = "indirect displacement control (follows snap-back): the load "
+            "factor lambda scales the channels' values at the end of the "
+            "single segment (the pattern) and each step advances the "
+            "measure instead; the segment's duration is the time from "
+            "measure 0 to the target (its steps are not used). Omitted: "
+            "the channels' histories are applied as given"},
     {.name = NULL}};
 
 const ldpmp_key ldpmp_schema_run_solver[] = {
@@ -204,6 +262,12 @@ int ldpmp_cli_read_run(const ldpmp_input *in, ldpmp_run_config *cfg) {
       return ldpmp_input_error(in, p, "at most 1e6 steps per segment");
     }
   }
+  if (ldpmp_input_has(in, "loading.indirect") && ld->segment_count != 1) {
+    return ldpmp_input_error(in, "loading.segments",
+                             "expected one segment with loading.indirect "
+                             "(its channel values are the pattern), got %zu",
+                             ld->segment_count);
+  }
   ld->channel_count = ldpmp_input_count(in, "loading.channels");
   for (size_t c = 0; c < ld->channel_count; c++) {
     snprintf(p, sizeof p, "loading.channels.[%zu].values", c);
@@ -232,6 +296,63 @@ int ldpmp_cli_read_run(const ldpmp_input *in, ldpmp_run_config *cfg) {
                                  "platen '%s' component already loaded by "
                                  "loading.channels.[%zu]",
                                  cfg->channel_platen[c], c2);
+      }
+    }
+  }
+  if (ldpmp_input_has(in, "loading.indirect")) {
+    ldpmp_indirect_options *io = &cfg->indirect_opt;
+    ldpmp_indirect_options_defaults(io);
+    cfg->indirect = 1;
+    io->target = ldpmp_input_real(in, "loading.indirect.target");
+    if (!(io->target != 0.0)) {
+      return ldpmp_input_error(in, "loading.indirect.target",
+                               "expected a nonzero measure");
+    }
+    io->increment = ldpmp_input_real(in, "loading.indirect.increment");
+    io->min_increment = ldpmp_input_real(in, "loading.indirect.min_increment");
+    io->max_increment = ldpmp_input_real(in, "loading.indirect.max_increment");
+    if (io->min_increment > io->increment) {
+      return ldpmp_input_error(in, "loading.indirect.min_increment",
+                               "expected at most increment (%g m)",
+                               io->increment);
+    }
+    if (io->max_increment > 0.0 && io->max_increment < io->increment) {
+      return ldpmp_input_error(in, "loading.indirect.max_increment",
+                               "expected 0 or at least increment (%g m)",
+                               io->increment);
+    }
+    if (io->increment > fabs(io->target)) {
+      return ldpmp_input_error(in, "loading.indirect.increment",
+                               "expected at most |target| (%g m)",
+                               fabs(io->target));
+    }
+    io->growth = ldpmp_input_real(in, "loading.indirect.growth");
+    io->easy_iterations =
+        (int)ldpmp_input_int(in, "loading.indirect.easy_iterations");
+    io->max_steps = ldpmp_input_int(in, "loading.indirect.max_steps");
+    io->switch_dissipation =
+        ldpmp_input_real(in, "loading.indirect.switch_dissipation");
+    io->lambda_increment =
+        ldpmp_input_real(in, "loading.indirect.lambda_increment");
+    io->rate = fabs(io->target) / ld->segment[0].duration;
+    int any = 0;
+    for (size_t c = 0; c < ld->channel_count; c++) {
+      any |= ld->channel_value[c][0] != 0.0;
+    }
+    if (!any) {
+      return ldpmp_input_error(in, "loading.channels",
+                               "with loading.indirect at least one channel "
+                               "needs a nonzero value (the pattern)");
+    }
+    const char *sets[2] = {"loading.indirect.measure.a",
+                           "loading.indirect.measure.b"};
+    for (int k = 0; k < 2; k++) {
+      char f[128], q[128];
+      snprintf(f, sizeof f, "%s.face", sets[k]);
+      snprintf(q, sizeof q, "%s.nearest", sets[k]);
+      if (ldpmp_input_has(in, sets[k]) && !ldpmp_input_has(in, f) &&
+          !ldpmp_input_has(in, q)) {
+        return ldpmp_input_error(in, sets[k], "expected 'face' or 'nearest'");
       }
     }
   }
@@ -524,4 +645,51 @@ int ldpmp_cli_build_bc(const ldpmp_input *in, const ldpmp_mesh *mesh,
   }
   *out = bc;
   return LDPMP_SUCCESS;
+}
+
+int ldpmp_cli_build_scheme(const ldpmp_input *in, const ldpmp_mesh *mesh,
+                           const ldpmp_run_config *cfg, ldpmp_solver *solver,
+                           ldpmp_scheme *out) {
+  out->content = NULL;
+  out->ops = NULL;
+  if (!cfg->indirect) {
+    return LDPMP_SUCCESS;
+  }
+  size_t *na = NULL, *nb = NULL, ca = 0, cb = 0, next = 0;
+  int axis, rc = LDPMP_SUCCESS;
+  if (ldpmp_input_has(in, "loading.indirect.measure.a")) {
+    rc = select_nodes(in, "loading.indirect.measure.a", mesh, &na, &ca, &axis);
+  }
+  if (!rc) {
+    rc = select_nodes(in, "loading.indirect.measure.b", mesh, &nb, &cb, &axis);
+  }
+  ldpmp_solver_sizes(solver, NULL, &next);
+  double *c = rc ? NULL : malloc((next + 1) * sizeof(double));
+  if (!rc && !c) {
+    rc = LDPMP_ERROR(LDPMP_ENOMEM, "out of memory");
+  }
+  if (!rc) {
+    int comp = ldpmp_input_enum(in, "loading.indirect.measure.component");
+    rc = ldpmp_solver_measure_weights(solver, na, ca, nb, cb, comp, c);
+  }
+  if (!rc) {
+    ldpmp_indirect_options io = cfg->indirect_opt;
+    io.weights = c;
+    io.max_cuts = cfg->solver.max_cuts;
+    rc = ldpmp_scheme_indirect_create(solver, &io, out);
+    if (rc) {
+      char msg[512];
+      snprintf(msg, sizeof msg, "%s", ldpmp_error_message());
+      rc = ldpmp_input_error(in, "loading.indirect", "%s", msg);
+    }
+  }
+  if (!rc) {
+    ldpmp_log_info("indirect control: measure over %zu and %zu nodes, "
+                   "target %g m, first increment %g m", ca, cb,
+                   cfg->indirect_opt.target, cfg->indirect_opt.increment);
+  }
+  free(c);
+  free(na);
+  free(nb);
+  return rc;
 }

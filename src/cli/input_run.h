@@ -3,6 +3,7 @@
 #ifndef LDPMP_CLI_INPUT_RUN_H
 #define LDPMP_CLI_INPUT_RUN_H
 
+#include "ldpmp/driver.h"
 #include "ldpmp/input.h"
 #include "ldpmp/lattice.h"
 #include "ldpmp/solver.h"
@@ -32,6 +33,10 @@ typedef struct {
   /* channel targets: platen name index resolved at bc time */
   char channel_platen[LDPMP_CHANNEL_MAX][64];
   int channel_component[LDPMP_CHANNEL_MAX];
+  /* loading.indirect given: the options (weights set by
+     ldpmp_cli_build_scheme) */
+  int indirect;
+  ldpmp_indirect_options indirect_opt;
 } ldpmp_run_config;
 
 /** Read loading, solver and output (no mesh needed); cross-field checks
@@ -45,6 +50,16 @@ int ldpmp_cli_read_run(const ldpmp_input *in, ldpmp_run_config *cfg);
  */
 int ldpmp_cli_build_bc(const ldpmp_input *in, const ldpmp_mesh *mesh,
                        const ldpmp_run_config *cfg, ldpmp_bc **out);
+
+/**
+ * The time-stepping scheme the input asks for: with loading.indirect the
+ * indirect displacement control on the measure's node sets of @p mesh
+ * (selectors that pick no node are input errors); otherwise an empty
+ * scheme (ops NULL: the driver's default grid).
+ */
+int ldpmp_cli_build_scheme(const ldpmp_input *in, const ldpmp_mesh *mesh,
+                           const ldpmp_run_config *cfg, ldpmp_solver *solver,
+                           ldpmp_scheme *out);
 
 #ifdef __cplusplus
 }

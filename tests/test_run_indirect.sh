@@ -1,0 +1,85 @@
+#!/bin/sh
+# ldpmp run with loading.indirect on a small prism: input errors (exit 2,
+# nothing written), a run to the target measure with the scheme's columns in
+# run.csv and the energy balance closed, and a restart from a checkpoint
+# reproducing the uninterrupted run bit for bit.
+n=0; failed=0
+ok() { n=$((n+1)); if [ "$1" -eq 0 ]; then echo "ok $n - $2"; else echo "not ok $n - $2"; failed=$((failed+1)); fi; }
+: "${LDPMP:=./ldpmp}"
+w=$(mktemp -d "${TMPDIR:-/tmp}/ldpmp-ind.XXXXXX") || exit 1
+trap 'rm -rf "$w"' EXIT
+
+# $1 name, $2 directory, $3 segments, $4 indirect group body
+cfg() {
+cat <<CFG
+specimen = { shape = "box"; size = [0.010, 0.010, 0.012]; };
+particles = { d_min = 2.0e-3; d_max = 3.0e-3; volume_fraction = 0.25; seed = 5; allow_shortfall = true; };
+material = {
+  E = 3.0e9; nu = 0.3;
+  leonov = { chain = ( { E = 0.5e9; theta = 2.0; } ); };
+  fracture = { f_t = 20.0e6; f_s = 40.0e6; G_ft = 1500.0; G_fs = 7500.0; mu0 = 0.2; friction = "linear"; };
+};
+boundary = { platens = ( { name = "bottom"; face = "z-"; }, { name = "top"; face = "z+"; } ); };
+loading = {
+  segments = ( $3 );
+  channels = ( { platen = "top"; component = "uz"; values = [ 1.0e-4 ]; } );
+  indirect = { $4 };
+};
+solver = { rtol = 1e-6; };
+output = { name = "$1"; directory = "$2"; vtk_every = 0; checkpoint_every = 1; plot = false; };
+CFG
+}
+SEG='{ duration = 2.0; }'
+IND='measure = { a = { face = "z-"; }; b = { face = "z+"; }; component = "uz"; };
+  target = 1.2e-4; increment = 1.0e-5; max_increment = 2.0e-5;'
+
+# 1. input errors
+cfg e1 "$w/out_e" '{ duration = 1.0; }, { duration = 1.0; }' "$IND" > "$w/e1.cfg"
+"$LDPMP" -q run "$w/e1.cfg" 2>"$w/err"; rc=$?
+[ $rc -eq 2 ] && grep -q "e1.cfg:[0-9]*: loading.segments: expected one segment" "$w/err" && [ ! -e "$w/out_e" ]
+ok $? "two segments with loading.indirect: exit 2, nothing written ($(head -c 200 "$w/err"))"
+cfg e2 "$w/out_e" "$SEG" 'measure = { b = { face = "z+"; }; component = "uz"; };
+  target = 1.0e-4; increment = 2.0e-5; max_increment = 1.0e-5;' > "$w/e2.cfg"
+"$LDPMP" -q run "$w/e2.cfg" 2>"$w/err"; rc=$?
+[ $rc -eq 2 ] && grep -q "loading.indirect.max_increment: expected 0 or at least increment" "$w/err"
+ok $? "max_increment < increment: exit 2 ($(head -c 200 "$w/err"))"
+cfg e3 "$w/out_e" "$SEG" 'measure = { b = { tolerance = 1e-6; }; component = "uz"; };
+  target = 1.0e-4; increment = 1.0e-5;' > "$w/e3.cfg"
+"$LDPMP" -q run "$w/e3.cfg" 2>"$w/err"; rc=$?
+[ $rc -eq 2 ] && grep -q "loading.indirect.measure.b: expected .face. or .nearest." "$w/err"
+ok $? "a measure set without a selector: exit 2 ($(head -c 200 "$w/err"))"
+cfg e4 "$w/out_e" "$SEG" 'measure = { b = { face = "z+"; band_axis = "x"; band_center = 0.5; band_width = 1e-4; }; component = "uz"; };
+  target = 1.0e-4; increment = 1.0e-5;' > "$w/e4.cfg"
+"$LDPMP" -q run "$w/e4.cfg" 2>"$w/err"; rc=$?
+[ $rc -eq 2 ] && grep -q "loading.indirect.measure.b.face: selects no node" "$w/err"
+ok $? "a measure set that selects no node: exit 2 ($(head -c 200 "$w/err"))"
+
+# 2. a run to the target
+cfg ind "$w/out_a" "$SEG" "$IND" > "$w/a.cfg"
+"$LDPMP" -q run "$w/a.cfg" 2>"$w/err"; rc=$?
+ok $rc "indirect run exits 0 ($(head -c 200 "$w/err"))"
+csv="$w/out_a/ind/run.csv"
+head -1 "$csv" | grep -q "load_factor,measure,increment,control$"
+ok $? "run.csv carries load_factor, measure, increment, control"
+awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
+  { m = $(c["measure"]); lam = $(c["load_factor"]); u = $(c["top_uz_disp_m"]); e = $(c["energy_error"]);
+    if (e < 0) e = -e; if (e > emax) emax = e;
+    d = lam * 1.0e-4 - u; if (d < 0) d = -d; if (d > dmax) dmax = d }
+  END { if (m - 1.2e-4 > 1e-18 || 1.2e-4 - m > 1e-18) exit 1; if (emax > 1e-9) exit 2; if (dmax > 1e-15) exit 3 }' "$csv"
+ok $? "the last measure is the target, |energy_error| <= 1e-9, top displacement = lambda x pattern"
+
+# 3. restart bit for bit
+cfg ind "$w/out_b" "$SEG" "$IND" > "$w/b.cfg"
+"$LDPMP" -q run --stop-after 4 "$w/b.cfg" 2>"$w/err" &&
+  "$LDPMP" -q run --restart "$w/b.cfg" 2>"$w/err"; rc=$?
+ok $rc "--stop-after 4, then --restart to the end ($(head -c 200 "$w/err"))"
+cmp -s "$w/out_a/ind/checkpoint.bin" "$w/out_b/ind/checkpoint.bin"
+ok $? "final checkpoint identical bit for bit"
+# all columns but the timings (facet_seconds, assembly_seconds)
+hdr=$(head -1 "$csv" | tr ',' '\n' | grep -n -v -e facet_seconds -e assembly_seconds | cut -d: -f1 | paste -sd, -)
+cut -d, -f"$hdr" "$csv" > "$w/a.csv"; cut -d, -f"$hdr" "$w/out_b/ind/run.csv" > "$w/b.csv"
+cmp -s "$w/a.csv" "$w/b.csv"
+ok $? "run.csv identical to the uninterrupted run (timings excepted)"
+
+echo "1..$n"
+[ $failed -eq 0 ]
