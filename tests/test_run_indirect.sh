@@ -54,6 +54,15 @@ cfg e4 "$w/out_e" "$SEG" 'measure = { b = { face = "z+"; band_axis = "x"; band_c
 [ $rc -eq 2 ] && grep -q "loading.indirect.measure.b.face: selects no node" "$w/err"
 ok $? "a measure set that selects no node: exit 2 ($(head -c 200 "$w/err"))"
 
+cfg e5 "$w/out_e" "$SEG" 'measure = { b = { face = "z+"; }; }; increment = 1.0e-5;' > "$w/e5.cfg"
+"$LDPMP" -q run "$w/e5.cfg" 2>"$w/err"; rc=$?
+[ $rc -eq 2 ] && grep -q "e5.cfg:[0-9]*: loading.indirect: missing required key loading.indirect.target" "$w/err"
+ok $? "loading.indirect without a target: exit 2 ($(head -c 200 "$w/err"))"
+# without loading.indirect the group's keys are not required
+cfg e6 "$w/out_e6" "$SEG" 'measure = { b = { face = "z+"; }; }; target = 1.0e-5; increment = 1.0e-5;' | sed '/indirect = /d' > "$w/e6.cfg"
+"$LDPMP" -q run --stop-after 1 "$w/e6.cfg" >/dev/null 2>"$w/err"; rc=$?
+ok $rc "loading without indirect runs as before ($(head -c 200 "$w/err"))"
+
 # 2. a run to the target
 cfg ind "$w/out_a" "$SEG" "$IND" > "$w/a.cfg"
 "$LDPMP" -q run "$w/a.cfg" 2>"$w/err"; rc=$?

@@ -100,21 +100,21 @@ static const ldpmp_key measure_keys[] = {
             "measure subtracts its mean displacement (omit: absolute "
             "displacement of set b)"},
     {.name = "b", .type = LDPMP_KEY_GROUP, .children = measure_set_keys,
-     .required = 1, .doc = "second node set (face or nearest)"},
+     .doc = "second node set (face or nearest); required"},
     {.name = "component", .type = LDPMP_KEY_ENUM, .choices = "ux|uy|uz",
-     .required = 1, .doc = "displacement component measured"},
+     .def = "ux", .doc = "displacement component measured"},
     {.name = NULL}};
 
 static const ldpmp_key indirect_keys[] = {
     {.name = "measure", .type = LDPMP_KEY_GROUP, .children = measure_keys,
-     .required = 1,
-     .doc = "controlled measure m = mean over b minus mean over a of the "
+     .doc = "required: controlled measure m = mean over b minus mean over a of the "
             "component (an extensometer, a crack-mouth opening)"},
-    {.name = "target", .type = LDPMP_KEY_REAL, .unit = "m", .required = 1,
-     .doc = "the run ends when the measure reaches this value (its sign "
+    {.name = "target", .type = LDPMP_KEY_REAL, .unit = "m", .def = "0",
+     .doc = "required, nonzero: the run ends when the measure reaches this value (its sign "
             "is the direction)"},
-    {.name = "increment", .type = LDPMP_KEY_REAL, .unit = "m", .required = 1,
-     .range = "(0, inf)", .doc = "measure increment of the first step"},
+    {.name = "increment", .type = LDPMP_KEY_REAL, .unit = "m", .def = "0",
+     .range = "[0, inf)",
+     .doc = "required, > 0: measure increment of the first step"},
     {.name = "min_increment", .type = LDPMP_KEY_REAL, .unit = "m", .def = "0",
      .range = "[0, inf)",
      .doc = "smallest increment after cuts; 0: increment / 2^max_cuts"},
@@ -303,12 +303,25 @@ int ldpmp_cli_read_run(const ldpmp_input *in, ldpmp_run_config *cfg) {
     ldpmp_indirect_options *io = &cfg->indirect_opt;
     ldpmp_indirect_options_defaults(io);
     cfg->indirect = 1;
+    static const char *const need[4] = {
+        "loading.indirect.measure", "loading.indirect.measure.b",
+        "loading.indirect.target", "loading.indirect.increment"};
+    for (int k = 0; k < 4; k++) {
+      if (!ldpmp_input_has(in, need[k])) {
+        return ldpmp_input_error(in, "loading.indirect",
+                                 "missing required key %s", need[k]);
+      }
+    }
     io->target = ldpmp_input_real(in, "loading.indirect.target");
     if (!(io->target != 0.0)) {
       return ldpmp_input_error(in, "loading.indirect.target",
                                "expected a nonzero measure");
     }
     io->increment = ldpmp_input_real(in, "loading.indirect.increment");
+    if (!(io->increment > 0.0)) {
+      return ldpmp_input_error(in, "loading.indirect.increment",
+                               "expected a positive increment");
+    }
     io->min_increment = ldpmp_input_real(in, "loading.indirect.min_increment");
     io->max_increment = ldpmp_input_real(in, "loading.indirect.max_increment");
     if (io->min_increment > io->increment) {
