@@ -227,10 +227,11 @@ static int on_row(void *user, ldpmp_driver *d, const ldpmp_driver_row *r) {
   row[q++] = (double)info->lattice.facet.failures;
   row[q++] = info->lattice.facet_seconds;
   row[q++] = info->lattice.assembly_seconds;
+  q += run_plot_columns(o->meta, o->mesh, o->lat, v, g, o->ch_dof, row + q);
+  /* the scheme's columns last, as in the header */
   for (size_t k = 0; k < r->extra_count && k < RUN_EXTRA_MAX; k++) {
     row[q++] = r->extra_value[k];
   }
-  q += run_plot_columns(o->meta, o->mesh, o->lat, v, g, o->ch_dof, row + q);
   check_reaction(&o->react, o->meta, o->cfg, o->mat, o->spec, v, g,
                  o->ch_dof);
   return ldpmp_csv_row(o->csv, row);
