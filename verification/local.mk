@@ -71,6 +71,11 @@ EXTRA_DIST += tests/test_verify_cli.sh verification/run.sh verification/README.m
 	verification/07-compaction/plot.py \
 	verification/09-snapback/meta verification/09-snapback/README.md \
 	verification/09-snapback/plot.py \
+	verification/10-notched-indirect/meta \
+	verification/10-notched-indirect/README.md \
+	verification/10-notched-indirect/study.sh \
+	verification/10-notched-indirect/analyse.py \
+	verification/10-notched-indirect/specimen.cfg.in \
 	verification/04-poisson-ratio/meta verification/04-poisson-ratio/README.md \
 	verification/04-poisson-ratio/study.sh verification/04-poisson-ratio/analyse.py \
 	verification/04-poisson-ratio/specimen.cfg.in \
