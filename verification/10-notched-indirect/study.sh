@@ -17,7 +17,7 @@ one() { # NAME LOADING
 : > "$STUDY_OUT/runs.txt"
 # notch mouth: the notch spans x = 5.5 .. 6.5 mm at y = 0
 CMOD='measure = { a = { nearest = [0.0055, 0.0, 0.003]; }; b = { nearest = [0.0065, 0.0, 0.003]; }; component = "ux"; };'
-one indirect "segments = ( { duration = 1.0; } ); channels = ( { platen = \"right\"; component = \"ux\"; values = [ 1.0e-3 ]; } ); indirect = { $CMOD target = 3.0e-4; increment = 2.0e-6; max_increment = 8.0e-6; };"
+one indirect "segments = ( { duration = 1.0; } ); channels = ( { platen = \"right\"; component = \"ux\"; values = [ 1.0e-3 ]; } ); indirect = { $CMOD target = 3.0e-4; increment = 2.0e-6; max_increment = 2.0e-6; };"
 U_end=$(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "right_ux_disp_m") c = i; next } { u = $c } END { printf "%.12e", u }' "$STUDY_OUT/runs/indirect/run.csv" 2>/dev/null)
 [ -n "$U_end" ] || U_end=1.0e-4
 one displacement "segments = ( { duration = 1.0; steps = 150; } ); channels = ( { platen = \"right\"; component = \"ux\"; values = [ $U_end ]; } );"
