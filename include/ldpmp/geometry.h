@@ -72,9 +72,17 @@ typedef struct {
   double surface_spacing;  /**< surface node spacing as a multiple of d_min
                                 (1); default 1 */
   long max_attempts;       /**< random trials per particle before giving up */
-  int allow_shortfall;     /**< nonzero: when a particle cannot be placed,
-                                stop placing, warn and continue with the
-                                achieved fraction instead of failing */
+  int allow_shortfall;     /**< nonzero: when the packing jams, warn and
+                                continue with the particles that do not
+                                overlap instead of failing */
+  long max_sweeps;         /**< rearrangement sweeps before the packing is
+                                declared jammed */
+  double filler_fraction;  /**< > 0: total filler volume fraction of the
+                                material (all sizes, also below d_min); the
+                                target is then filler_fraction times the
+                                share of the grading in [d_min, d_max]
+                                (ldpmp_psd_simulated_share) and
+                                volume_fraction is ignored */
 } ldpmp_particles_options;
 
 /** Defaults: d 1..4 mm, Fuller n = 0.5, fraction 0.4, seed 1, gap auto,
@@ -91,6 +99,8 @@ typedef struct {
   size_t flat_tets_removed;   /**< degenerate (flat) tetrahedra dropped */
   size_t outside_tets_removed;/**< tetrahedra inside the notch dropped */
   long placement_attempts;    /**< total random trials */
+  size_t rearranged_particles;/**< particles RSA found no room for */
+  long rearrangement_sweeps;  /**< rearrangement sweeps used (0: none) */
   double specimen_volume;     /**< exact specimen volume (m^3) */
   double mesh_volume;         /**< sum of tetrahedron volumes (m^3) */
   double target_fraction;     /**< requested filler fraction (1) */
@@ -151,25 +161,48 @@ int ldpmp_psd_sample(const ldpmp_particles_options *opt, double target_volume,
 /* ------------------------------------------------------------ stages */
 
 /**
- * Random sequential addition of particles of the given diameters (in the
- * given order, normally descending) into the specimen.
- * @param[out] centres 3*placed (m), malloc'ed; centre k belongs to
- *             diameters[k] (placement stops at the first particle that finds
- *             no room, so the placed ones are the first *placed).
+ * Place particles of the given diameters (in the given order, normally
+ * descending) into the specimen: random sequential addition (up to
+ * opt->max_attempts trials per particle); once a particle finds no room,
+ * it and all smaller ones get 64 trials each and are put where they
+ * overlap least, then a collective rearrangement (at most opt->max_sweeps
+ * Gauss-Seidel sweeps of pairwise overlap removal) separates all pairs by
+ * at least the gap while keeping the surface clearance.
+ * @param[in,out] diameters on return the first *placed entries are the
+ *             diameters of the placed particles, in the order of centres
+ *             (all of them unless the packing jammed with allow_shortfall).
+ * @param[out] centres 3*placed (m), malloc'ed.
  * @param[out] placed count.
- * Fails with LDPMP_EFAILED unless opt->allow_shortfall.
+ * Fails with LDPMP_EFAILED (jammed: message gives the fraction the
+ * non-overlapping particles reach) unless opt->allow_shortfall.
  */
 int ldpmp_geometry_place(const ldpmp_specimen *spec,
                          const ldpmp_particles_options *opt,
-                         const double *diameters, size_t count, ldpmp_rng *rng,
+                         double *diameters, size_t count, ldpmp_rng *rng,
                          double **centres, size_t *placed,
                          ldpmp_geometry_stats *stats);
 
-/** Surface nodes of the specimen (m), 3*count, malloc'ed. */
+/**
+ * Surface nodes of the specimen (m), 3*count, malloc'ed. Candidates are
+ * laid at spacing surface_spacing * d_min (vertices, edges, faces; rings
+ * and discs for the cylinder) and thinned, in that order, to a spacing
+ * tied to the local particle size: a candidate is kept when no kept node
+ * is closer than surface_spacing times the diameter of the particle whose
+ * surface is nearest to it (the box and notch corners are always kept; the
+ * cylinder's rings get one spacing, surface_spacing times the mean local
+ * size). With np = 0 nothing is thinned (spacing surface_spacing * d_min).
+ */
 int ldpmp_geometry_surface_nodes(const ldpmp_specimen *spec,
                                  const ldpmp_particles_options *opt,
+                                 const double *centres,
+                                 const double *diameters, size_t np,
                                  ldpmp_rng *rng, double **nodes,
                                  size_t *count);
+
+/** Share of the whole filler (by volume) that the grading puts in
+ *  [d_min, d_max]: Fuller 1 - (d_min/d_max)^n; sieve P(d_max) - P(d_min)
+ *  of the table as given (passing fractions of the whole filler). */
+double ldpmp_psd_simulated_share(const ldpmp_particles_options *opt);
 
 /**
  * Delaunay tetrahedralisation of @p count points (Qhull, reentrant API).

@@ -57,7 +57,14 @@ const ldpmp_key ldpmp_schema_particles[] = {
     {.name = "volume_fraction", .type = LDPMP_KEY_REAL, .unit = "1",
      .def = "0.4", .range = "(0, 0.75)",
      .doc = "target volume of the simulated filler (d_min..d_max) over the "
-            "specimen volume"},
+            "specimen volume; not with filler_fraction"},
+    {.name = "filler_fraction", .type = LDPMP_KEY_REAL, .unit = "1",
+     .range = "(0, 1)",
+     .doc = "total filler volume fraction of the material, all sizes "
+            "(also those below d_min); the simulated volume fraction is then "
+            "this times the share of the grading in [d_min, d_max] (Fuller: "
+            "1 - (d_min/d_max)^n; sieve: passing at d_max minus passing at "
+            "d_min), as LDPM preprocessors do; replaces volume_fraction"},
     {.name = "seed", .type = LDPMP_KEY_INT, .def = "1", .range = "[0, inf)",
      .doc = "random seed: the same seed gives identical meshes"},
     {.name = "min_gap", .type = LDPMP_KEY_REAL, .unit = "m",
@@ -67,13 +74,21 @@ const ldpmp_key ldpmp_schema_particles[] = {
             "surface"},
     {.name = "surface_spacing", .type = LDPMP_KEY_REAL, .unit = "1",
      .def = "1", .range = "(0, inf)",
-     .doc = "surface node spacing as a multiple of d_min"},
+     .doc = "surface node spacing as a multiple of the local particle "
+            "size: a surface node keeps this times the diameter of the "
+            "particle nearest to it from the other surface nodes"},
     {.name = "max_attempts", .type = LDPMP_KEY_INT, .def = "20000",
      .range = "[1, inf)",
-     .doc = "random placement trials per particle before giving up"},
+     .doc = "random sequential addition trials per particle; the first "
+            "particle that finds no room and all smaller ones are placed "
+            "where they overlap least and separated by the rearrangement"},
+    {.name = "max_sweeps", .type = LDPMP_KEY_INT, .def = "2000",
+     .range = "[1, inf)",
+     .doc = "rearrangement sweeps (pairwise overlap removal over all "
+            "particles) before the packing counts as jammed"},
     {.name = "allow_shortfall", .type = LDPMP_KEY_BOOL, .def = "false",
-     .doc = "when a particle finds no room: stop placing and continue with "
-            "the fraction reached (warning) instead of failing"},
+     .doc = "when the packing jams: continue (warning) with the particles "
+            "that do not overlap instead of failing"},
     {.name = NULL}};
 
 int ldpmp_cli_read_geometry(const ldpmp_input *in, ldpmp_specimen *spec,
@@ -168,6 +183,16 @@ int ldpmp_cli_read_geometry(const ldpmp_input *in, ldpmp_specimen *spec,
     }
   }
   o->volume_fraction = ldpmp_input_real(in, "particles.volume_fraction");
+  if (ldpmp_input_has(in, "particles.filler_fraction")) {
+    if (ldpmp_input_has(in, "particles.volume_fraction")) {
+      return ldpmp_input_error(in, "particles.filler_fraction",
+                               "give either filler_fraction (whole filler) "
+                               "or volume_fraction (simulated sizes), not "
+                               "both");
+    }
+    o->filler_fraction = ldpmp_input_real(in, "particles.filler_fraction");
+  }
+  o->max_sweeps = ldpmp_input_int(in, "particles.max_sweeps");
   o->seed = (uint64_t)ldpmp_input_int(in, "particles.seed");
   o->min_gap = ldpmp_input_has(in, "particles.min_gap")
                    ? ldpmp_input_real(in, "particles.min_gap")

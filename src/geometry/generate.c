@@ -33,7 +33,7 @@ int ldpmp_geometry_generate(const ldpmp_specimen *spec,
   ldpmp_geometry_stats st;
   memset(&st, 0, sizeof st);
   st.specimen_volume = ldpmp_specimen_volume(spec);
-  st.target_fraction = opt->volume_fraction;
+  st.target_fraction = ldpmp_geometry_target_fraction(opt);
   st.gap = ldpmp_geometry_gap(opt);
 
   ldpmp_rng *rng = NULL;
@@ -47,7 +47,7 @@ int ldpmp_geometry_generate(const ldpmp_specimen *spec,
   if (rc != LDPMP_SUCCESS) {
     goto fail;
   }
-  rc = ldpmp_psd_sample(opt, opt->volume_fraction * st.specimen_volume, rng,
+  rc = ldpmp_psd_sample(opt, st.target_fraction * st.specimen_volume, rng,
                         &diam, &nd);
   if (rc != LDPMP_SUCCESS) {
     goto fail;
@@ -59,7 +59,8 @@ int ldpmp_geometry_generate(const ldpmp_specimen *spec,
   }
   double t1 = ldpmp_geometry_now();
   st.time_placement = t1 - t0;
-  rc = ldpmp_geometry_surface_nodes(spec, opt, rng, &surf, &ns);
+  rc = ldpmp_geometry_surface_nodes(spec, opt, centres, diam, np, rng, &surf,
+                                    &ns);
   if (rc != LDPMP_SUCCESS) {
     goto fail;
   }
@@ -249,6 +250,9 @@ void ldpmp_geometry_print_summary(FILE *f, const ldpmp_mesh *m,
           s->achieved_fraction, s->target_fraction);
   fprintf(f, "min gap             : %.4e m\n", s->gap);
   fprintf(f, "placement attempts  : %ld\n", s->placement_attempts);
+  fprintf(f, "rearrangement       : %zu particles placed by overlap, %ld "
+             "sweeps\n",
+          s->rearranged_particles, s->rearrangement_sweeps);
   fprintf(f, "facet area          : min %.4e  max %.4e  mean %.4e m^2\n",
           s->facet_area_min, s->facet_area_max, s->facet_area_mean);
   fprintf(f, "edge length         : min %.4e  max %.4e m\n", s->edge_min,

@@ -22,4 +22,27 @@ double ldpmp_geometry_now(void);
 int ldpmp_geometry_qhull_only(const double *points, size_t count,
                               double *seconds);
 
+/** Benchmark baseline: random sequential addition alone (no
+ *  rearrangement; fails, or with allow_shortfall stops, at the first
+ *  particle without room), otherwise as ldpmp_geometry_place. */
+int ldpmp_geometry_place_rsa(const ldpmp_specimen *spec,
+                             const ldpmp_particles_options *opt,
+                             double *diameters, size_t count, ldpmp_rng *rng,
+                             double **centres, size_t *placed,
+                             ldpmp_geometry_stats *stats);
+
+/** For each of @p npts points (3*npts, m), the diameter of the particle
+ *  whose surface is nearest to it, among the particles whose surface lies
+ *  within d_min/2 + gap + d_max of the point; d_min where there is none. */
+int ldpmp_geometry_local_size(const ldpmp_specimen *spec,
+                              const ldpmp_particles_options *opt,
+                              const double *centres, const double *diameters,
+                              size_t np, const double *points, size_t npts,
+                              double *dloc);
+
+/** The simulated particle volume fraction: opt->volume_fraction, or
+ *  opt->filler_fraction times ldpmp_psd_simulated_share(opt) when
+ *  filler_fraction > 0. */
+double ldpmp_geometry_target_fraction(const ldpmp_particles_options *opt);
+
 #endif

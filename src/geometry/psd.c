@@ -84,6 +84,20 @@ double ldpmp_psd_passing(const ldpmp_particles_options *o, double d) {
          (pow(o->d_max, q) - pow(o->d_min, q));
 }
 
+double ldpmp_psd_simulated_share(const ldpmp_particles_options *o) {
+  if (o->psd == LDPMP_PSD_SIEVE) {
+    return sieve_interp(o, o->d_max) - sieve_interp(o, o->d_min);
+  }
+  return 1.0 - pow(o->d_min / o->d_max, o->fuller_exponent);
+}
+
+double ldpmp_geometry_target_fraction(const ldpmp_particles_options *o) {
+  if (o->filler_fraction > 0) {
+    return o->filler_fraction * ldpmp_psd_simulated_share(o);
+  }
+  return o->volume_fraction;
+}
+
 double ldpmp_psd_number_cdf(const ldpmp_particles_options *o, double d) {
   if (d <= o->d_min) {
     return 0.0;

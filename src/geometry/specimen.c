@@ -27,6 +27,8 @@ void ldpmp_particles_options_defaults(ldpmp_particles_options *o) {
   o->surface_spacing = 1.0;
   o->max_attempts = 20000;
   o->allow_shortfall = 0;
+  o->max_sweeps = 2000;
+  o->filler_fraction = 0.0;
 }
 
 double ldpmp_geometry_gap(const ldpmp_particles_options *o) {
@@ -134,10 +136,17 @@ int ldpmp_geometry_validate(const ldpmp_specimen *s,
                 o->d_max);
     return bad(bad_key, "particles.d_min");
   }
-  if (!(o->volume_fraction > 0 && o->volume_fraction < 0.75)) {
+  if (o->filler_fraction != 0 &&
+      !(o->filler_fraction > 0 && o->filler_fraction < 1)) {
+    LDPMP_ERROR(LDPMP_EINVAL, "filler fraction must be in (0, 1) (got %g)",
+                o->filler_fraction);
+    return bad(bad_key, "particles.filler_fraction");
+  }
+  if (o->filler_fraction == 0 &&
+      !(o->volume_fraction > 0 && o->volume_fraction < 0.75)) {
     LDPMP_ERROR(LDPMP_EINVAL,
-                "volume fraction must be in (0, 0.75) (got %g); random "
-                "sequential addition cannot pack denser",
+                "volume fraction must be in (0, 0.75) (got %g); spheres "
+                "of a graded filler do not pack denser at random",
                 o->volume_fraction);
     return bad(bad_key, "particles.volume_fraction");
   }
@@ -222,6 +231,23 @@ int ldpmp_geometry_validate(const ldpmp_specimen *s,
     LDPMP_ERROR(LDPMP_EINVAL, "surface spacing must be > 0 (got %g)",
                 o->surface_spacing);
     return bad(bad_key, "particles.surface_spacing");
+  }
+  if (o->max_sweeps < 1) {
+    LDPMP_ERROR(LDPMP_EINVAL, "max_sweeps must be >= 1 (got %ld)",
+                o->max_sweeps);
+    return bad(bad_key, "particles.max_sweeps");
+  }
+  if (o->filler_fraction > 0) {
+    /* the simulated fraction the grading implies */
+    double t = ldpmp_geometry_target_fraction(o);
+    if (!(t > 0 && t < 0.75)) {
+      LDPMP_ERROR(LDPMP_EINVAL,
+                  "filler fraction %g with %.4f of the grading in [d_min, "
+                  "d_max] gives a simulated volume fraction %.4f outside "
+                  "(0, 0.75)",
+                  o->filler_fraction, ldpmp_psd_simulated_share(o), t);
+      return bad(bad_key, "particles.filler_fraction");
+    }
   }
   if (o->max_attempts < 1) {
     LDPMP_ERROR(LDPMP_EINVAL, "max_attempts must be >= 1 (got %ld)",
@@ -429,17 +455,17 @@ static int box_surface(const ldpmp_specimen *sp, double s, ldpmp_rng *rng,
   return LDPMP_SUCCESS;
 }
 
-static int cylinder_surface(const ldpmp_specimen *sp, double s,
-                            ldpmp_rng *rng, point_list *p) {
+/* lateral surface of the cylinder: staggered rings, exact (no jitter): the
+ * hull of points on a ruled surface is only well shaped when the rings are
+ * planar and points do not drift in angle (jitter gave long
+ * generator-aligned slivers). Ring pitch about s sqrt(3)/2 gives
+ * near-equilateral hull triangles. */
+static int cylinder_rings(const ldpmp_specimen *sp, double s, point_list *p) {
   const double R = 0.5 * sp->size[0], H = sp->size[2];
   size_t nt = (size_t)ceil(2.0 * LDPMP_GEOM_PI * R / s);
   if (nt < 8) {
     nt = 8;
   }
-  /* staggered rings, exact (no jitter): the hull of points on a ruled
-   * surface is only well shaped when the rings are planar and points do not
-   * drift in angle (jitter gave long generator-aligned slivers). Ring pitch
-   * about s sqrt(3)/2 gives near-equilateral hull triangles. */
   size_t nz = (size_t)ceil(H / (0.8660254037844386 * s) - 1e-9);
   if (nz < 1) {
     nz = 1;
@@ -453,7 +479,13 @@ static int cylinder_surface(const ldpmp_specimen *sp, double s,
       LDPMP_CHECK(push(p, R + R * cos(th), R + R * sin(th), z));
     }
   }
-  /* discs: jittered grid strictly inside the rim */
+  return LDPMP_SUCCESS;
+}
+
+/* the two discs: jittered grid strictly inside the rim */
+static int cylinder_discs(const ldpmp_specimen *sp, double s, ldpmp_rng *rng,
+                          point_list *p) {
+  const double R = 0.5 * sp->size[0], H = sp->size[2];
   size_t ng = (size_t)ceil(2.0 * R / s - 1e-9);
   double h = 2.0 * R / (double)ng;
   for (int e = 0; e < 2; e++) {
@@ -471,17 +503,136 @@ static int cylinder_surface(const ldpmp_specimen *sp, double s,
   return LDPMP_SUCCESS;
 }
 
+/* Thin candidate points (in priority order) to a spacing tied to the local
+ * particle size: candidate k is kept when no kept point lies closer than
+ * rho_k = surface_spacing * dloc_k; the first `always` candidates are kept
+ * unconditionally. Compacts p in place. */
+static int thin(const ldpmp_specimen *sp, const ldpmp_particles_options *o,
+                point_list *p, size_t always, const double *dloc) {
+  double lo[3], hi[3];
+  ldpmp_specimen_bbox(sp, lo, hi);
+  double h = o->surface_spacing * o->d_max;
+  size_t n[3], total;
+  for (;;) {
+    total = 1;
+    for (int k = 0; k < 3; k++) {
+      n[k] = (size_t)ceil((hi[k] - lo[k]) / h) + 1;
+      total *= n[k];
+    }
+    if (total <= ((size_t)1 << 24)) {
+      break;
+    }
+    h *= 1.25;
+  }
+  size_t *head = calloc(total, sizeof *head);
+  size_t *next = malloc((p->n ? p->n : 1) * sizeof *next);
+  if (!head || !next) {
+    free(head);
+    free(next);
+    return LDPMP_ERROR(LDPMP_ENOMEM, "surface nodes: out of memory");
+  }
+  size_t kept = 0;
+  for (size_t k = 0; k < p->n; k++) {
+    double x[3] = {p->x[3 * k], p->x[3 * k + 1], p->x[3 * k + 2]};
+    double rho = o->surface_spacing * dloc[k];
+    int ok = 1;
+    size_t c[3], c0[3], c1[3];
+    for (int a = 0; a < 3; a++) {
+      double t = floor((x[a] - lo[a]) / h);
+      c[a] = t < 0 ? 0 : (t > (double)(n[a] - 1) ? n[a] - 1 : (size_t)t);
+      c0[a] = c[a] > 0 ? c[a] - 1 : 0;
+      c1[a] = c[a] + 1 < n[a] ? c[a] + 1 : c[a];
+    }
+    if (k >= always) {
+      for (size_t kk = c0[2]; kk <= c1[2] && ok; kk++) {
+        for (size_t jj = c0[1]; jj <= c1[1] && ok; jj++) {
+          for (size_t ii = c0[0]; ii <= c1[0] && ok; ii++) {
+            for (size_t e = head[(kk * n[1] + jj) * n[0] + ii]; e;
+                 e = next[e - 1]) {
+              const double *y = p->x + 3 * (e - 1);
+              double dx = x[0] - y[0], dy = x[1] - y[1], dz = x[2] - y[2];
+              if (dx * dx + dy * dy + dz * dz < rho * rho) {
+                ok = 0;
+                break;
+              }
+            }
+          }
+        }
+      }
+    }
+    if (!ok) {
+      continue;
+    }
+    memcpy(p->x + 3 * kept, x, sizeof x);
+    size_t cell = (c[2] * n[1] + c[1]) * n[0] + c[0];
+    next[kept] = head[cell];
+    head[cell] = kept + 1;
+    kept++;
+  }
+  p->n = kept;
+  free(head);
+  free(next);
+  return LDPMP_SUCCESS;
+}
+
 int ldpmp_geometry_surface_nodes(const ldpmp_specimen *sp,
                                  const ldpmp_particles_options *o,
+                                 const double *centres,
+                                 const double *diameters, size_t np,
                                  ldpmp_rng *rng, double **nodes,
                                  size_t *count) {
   *nodes = NULL;
   *count = 0;
   point_list p = {NULL, 0, 0};
-  double s = o->surface_spacing * o->d_min;
-  int rc = (sp->shape == LDPMP_SPECIMEN_CYLINDER)
-               ? cylinder_surface(sp, s, rng, &p)
-               : box_surface(sp, s, rng, &p);
+  double *dloc = NULL;
+  double s = o->surface_spacing * o->d_min; /* candidate spacing */
+  size_t always = 0;
+  int rc;
+  if (sp->shape == LDPMP_SPECIMEN_CYLINDER) {
+    /* rings at one spacing: surface_spacing times the mean local size of
+     * a first set of rings at the candidate spacing */
+    double sl = s;
+    if (np > 0) {
+      rc = cylinder_rings(sp, s, &p);
+      if (rc == LDPMP_SUCCESS) {
+        dloc = malloc((p.n ? p.n : 1) * sizeof *dloc);
+        rc = dloc ? ldpmp_geometry_local_size(sp, o, centres, diameters, np,
+                                              p.x, p.n, dloc)
+                  : LDPMP_ERROR(LDPMP_ENOMEM, "surface nodes: out of memory");
+      }
+      if (rc != LDPMP_SUCCESS) {
+        free(p.x);
+        free(dloc);
+        return rc;
+      }
+      double sum = 0;
+      for (size_t k = 0; k < p.n; k++) {
+        sum += dloc[k];
+      }
+      sl = o->surface_spacing * sum / (double)p.n;
+      free(dloc);
+      dloc = NULL;
+      p.n = 0;
+    }
+    rc = cylinder_rings(sp, sl, &p);
+    always = p.n;
+    if (rc == LDPMP_SUCCESS) {
+      rc = cylinder_discs(sp, s, rng, &p);
+    }
+  } else {
+    rc = box_surface(sp, s, rng, &p);
+    always = sp->shape == LDPMP_SPECIMEN_NOTCHED ? 16 : 8;
+  }
+  if (rc == LDPMP_SUCCESS && np > 0) {
+    dloc = malloc((p.n ? p.n : 1) * sizeof *dloc);
+    rc = dloc ? ldpmp_geometry_local_size(sp, o, centres, diameters, np, p.x,
+                                          p.n, dloc)
+              : LDPMP_ERROR(LDPMP_ENOMEM, "surface nodes: out of memory");
+    if (rc == LDPMP_SUCCESS) {
+      rc = thin(sp, o, &p, always, dloc);
+    }
+  }
+  free(dloc);
   if (rc != LDPMP_SUCCESS) {
     free(p.x);
     return rc;
