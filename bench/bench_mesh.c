@@ -5,11 +5,18 @@
  * The machine may be shared: sizes up to 10k are repeated 3 times and the
  * fastest run of the pipeline and of Qhull are compared (100k: twice).
  * Prints a table and writes bench_mesh.csv in the current folder.
- * LDPMP_BENCH_MESH_MAX=N limits the largest size (default 100000). */
+ * LDPMP_BENCH_MESH_MAX=N limits the largest size (default 100000).
+ * Then the placement alone: the dense packing (RSA + rearrangement) against
+ * random sequential addition alone on the same diameters and seed, in a
+ * 40 mm cube (Fuller 1-4 mm) at fractions 0.30-0.45; RSA with its former
+ * budget of 20000 trials per particle, the dense packing with its default
+ * (1000, then rearrangement). The ratio is printed where RSA reaches the
+ * fraction (target: within 3x). */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 #include <sys/resource.h>
 
 #include "geometry/geometry_impl.h"
@@ -128,6 +135,80 @@ int main(void) {
   if (csv) {
     fclose(csv);
   }
+  printf("\nplacement alone, 40 mm cube, Fuller 1-4 mm (best of 2):\n");
+  printf("%8s %9s | %9s %9s | %9s %7s %7s | %7s\n", "fraction", "particles",
+         "rsa_s", "rsa_frac", "dense_s", "rearr", "sweeps", "ratio");
+  const double fr[4] = {0.30, 0.35, 0.40, 0.45};
+  for (int f = 0; f < 4; f++) {
+    ldpmp_particles_options q = o;
+    q.volume_fraction = fr[f];
+    /* RSA as it was before the rearrangement existed: 20000 trials per
+     * particle; the dense packing with its default budget (1000) */
+    ldpmp_particles_options q_rsa = q;
+    q_rsa.max_attempts = 20000;
+    ldpmp_specimen cube = {LDPMP_SPECIMEN_BOX, {0.04, 0.04, 0.04}, 0, 0};
+    double t_rsa = INFINITY, t_dense = INFINITY, frac_rsa = 0;
+    ldpmp_geometry_stats sd;
+    memset(&sd, 0, sizeof sd);
+    int rsa_ok = 1, dense_ok = 1;
+    size_t nd = 0;
+    for (int rep = 0; rep < 2; rep++) {
+      for (int dense = 0; dense < 2; dense++) {
+        ldpmp_rng *rng = NULL;
+        double *d = NULL, *x = NULL;
+        size_t np = 0;
+        ldpmp_geometry_stats st2;
+        memset(&st2, 0, sizeof st2);
+        ldpmp_rng_create(q.seed, &rng);
+        ldpmp_psd_sample(&q, q.volume_fraction * 0.04 * 0.04 * 0.04, rng, &d,
+                         &nd);
+        ldpmp_log_set_level(LDPMP_LOG_QUIET);
+        double t0 = ldpmp_geometry_now();
+        int rc = dense ? ldpmp_geometry_place(&cube, &q, d, nd, rng, &x, &np,
+                                              &st2)
+                       : ldpmp_geometry_place_rsa(&cube, &q_rsa, d, nd, rng,
+                                                  &x, &np, &st2);
+        double t = ldpmp_geometry_now() - t0;
+        ldpmp_log_set_level(LDPMP_LOG_WARN);
+        if (dense) {
+          dense_ok = rc == LDPMP_SUCCESS;
+          if (t < t_dense) {
+            t_dense = t;
+            sd = st2;
+          }
+        } else {
+          rsa_ok = rc == LDPMP_SUCCESS;
+          frac_rsa = st2.achieved_fraction;
+          t_rsa = fmin(t_rsa, t);
+        }
+        free(d);
+        free(x);
+        ldpmp_rng_destroy(&rng);
+      }
+    }
+    if (!dense_ok) {
+      printf("%8.2f %9zu | dense packing failed\n", fr[f], nd);
+      fail = 1;
+      continue;
+    }
+    if (rsa_ok) {
+      printf("%8.2f %9zu | %9.3f %9.4f | %9.3f %7zu %7ld | %7.2f\n", fr[f],
+             nd, t_rsa, frac_rsa, t_dense, sd.rearranged_particles,
+             sd.rearrangement_sweeps, t_dense / t_rsa);
+      if (t_dense / t_rsa > 3.0) {
+        printf("          TARGET MISSED: dense packing %.2f x RSA "
+               "(target <= 3)\n",
+               t_dense / t_rsa);
+        fail = 1;
+      }
+    } else {
+      printf("%8.2f %9zu | %9.3f %9s | %9.3f %7zu %7ld | %7s\n", fr[f], nd,
+             t_rsa, "jams", t_dense, sd.rearranged_particles,
+             sd.rearrangement_sweeps, "-");
+    }
+  }
+  printf("rsa_s: random sequential addition alone until it places all or "
+         "jams (rsa_frac: what it placed); dense_s: RSA + rearrangement\n");
   printf("peak memory is the process peak RSS (getrusage) divided by the facet "
          "count of that size; sizes run in increasing order\n");
   return fail ? 1 : 0;

@@ -11,13 +11,17 @@
  *  1. diameters are drawn from the filler size distribution (Fuller curve or
  *     tabulated sieve curve, both truncated to [d_min, d_max], sampled by the
  *     inverse CDF of the *number* distribution) until their volume reaches
- *     volume_fraction * specimen volume;
+ *     the target fraction (volume_fraction, or filler_fraction times the
+ *     grading's share in [d_min, d_max]) of the specimen volume;
  *  2. they are placed large to small by random sequential addition, with a
  *     gap of at least min_gap between particle surfaces and a clearance of
  *     d_min/2 + min_gap between each particle surface and the specimen
- *     surface (a spatial hash grid keeps this near O(N));
+ *     surface (a spatial hash grid keeps this near O(N)); the particles it
+ *     finds no room for are put where they overlap least and a collective
+ *     rearrangement separates all pairs;
  *  3. surface nodes (diameter d_min) are put on the vertices, edges and faces
- *     of the specimen (and the notch) with spacing surface_spacing * d_min;
+ *     of the specimen (and the notch) at a spacing of surface_spacing times
+ *     the diameter of the nearest particle;
  *  4. the Delaunay tetrahedralisation of all nodes is built with Qhull; flat
  *     tetrahedra and, for the notched beam, tetrahedra inside the notch are
  *     removed;
@@ -27,9 +31,8 @@
  *
  * Determinism: the same specimen, options and seed give identical bits.
  * Errors: LDPMP_EINVAL (bad arguments; message names the field),
- * LDPMP_ENOMEM, LDPMP_EFAILED (target fraction not reachable within the
- * attempt budget and allow_shortfall == 0; message gives the achieved
- * fraction), LDPMP_ENUMERIC (Qhull failure, degenerate geometry). The library
+ * LDPMP_ENOMEM, LDPMP_EFAILED (the packing jams below the target fraction
+ * and allow_shortfall == 0; message gives the achieved fraction), LDPMP_ENUMERIC (Qhull failure, degenerate geometry). The library
  * never calls exit().
  */
 #ifndef LDPMP_GEOMETRY_H
@@ -69,9 +72,10 @@ typedef struct {
   uint64_t seed;           /**< RNG seed */
   double min_gap;          /**< minimum gap between particle surfaces (m);
                                 < 0 means 0.1 * d_min */
-  double surface_spacing;  /**< surface node spacing as a multiple of d_min
-                                (1); default 1 */
-  long max_attempts;       /**< random trials per particle before giving up */
+  double surface_spacing;  /**< surface node spacing as a multiple of the
+                                local particle diameter (1); default 1 */
+  long max_attempts;       /**< RSA trials per particle before it is left
+                                to the rearrangement */
   int allow_shortfall;     /**< nonzero: when the packing jams, warn and
                                 continue with the particles that do not
                                 overlap instead of failing */
@@ -86,7 +90,8 @@ typedef struct {
 } ldpmp_particles_options;
 
 /** Defaults: d 1..4 mm, Fuller n = 0.5, fraction 0.4, seed 1, gap auto,
- *  spacing 1, 20000 attempts, no shortfall. */
+ *  spacing 1, 1000 attempts, 2000 sweeps, no shortfall, no
+ *  filler_fraction. */
 void ldpmp_particles_options_defaults(ldpmp_particles_options *o);
 
 /** Counts, achieved fraction, quality figures and timings of a generation. */

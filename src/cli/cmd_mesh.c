@@ -12,6 +12,7 @@
 
 #include "cli/commands.h"
 #include "cli/input_geometry.h"
+#include "cli/input_run.h"
 #include "cli/plot.h"
 #include "ldpmp/csv.h"
 #include "ldpmp/geometry.h"
@@ -41,10 +42,14 @@ static void usage(FILE *f) {
           "Usage: ldpmp mesh [options] FILE\n"
           "\n"
           "Build the particle-scale model of the specimen in FILE: filler\n"
-          "particles (random sequential addition), surface nodes, Delaunay\n"
+          "particles (random sequential addition, then rearrangement to the\n"
+          "target fraction), surface nodes, Delaunay\n"
           "tetrahedralisation (Qhull) and the LDPM tessellation (12 facets per\n"
           "tetrahedron). Writes DIR/<name>/particles.vtu, facets.vtu,\n"
           "tets.vtu, summary.txt, psd.csv and psd.png.\n"
+          "FILE is a mesh file (specimen, particles, output.dir/name/plot)\n"
+          "or an `ldpmp run` file: its other groups are checked but not\n"
+          "used, and the files go to output.directory/<output.name>.\n"
           "\n"
           "Options:\n"
           "  -o, --output DIR   parent output folder (output.dir, default "
@@ -260,7 +265,31 @@ int ldpmp_cmd_mesh(int argc, char **argv) {
   ldpmp_particles_options popt;
   ldpmp_mesh *mesh = NULL;
   ldpmp_geometry_stats st;
+  /* a mesh file, or a whole run file (validated as such; its material,
+   * boundary, loading and solver groups are not used here) */
+  int run_file = 0;
   int rc = ldpmp_input_open(file, mesh_schema, &in);
+  if (rc == LDPMP_EINPUT) {
+    char mesh_msg[2048];
+    snprintf(mesh_msg, sizeof mesh_msg, "%s", ldpmp_error_message());
+    int rc2 = ldpmp_input_open(file, ldpmp_schema_run, &in);
+    if (rc2 == LDPMP_SUCCESS) {
+      rc = rc2;
+      run_file = 1;
+    } else {
+      /* a run file with an error: its run message names the key; a mesh
+       * file with an error: keep the mesh message */
+      static const char *run_only[] = {": material:", ": boundary:",
+                                       ": loading:", ": solver:"};
+      int looks_run = 0;
+      for (int k = 0; k < 4; k++) {
+        looks_run |= strstr(mesh_msg, run_only[k]) != NULL;
+      }
+      if (!looks_run) {
+        LDPMP_ERROR(LDPMP_EINPUT, "%s", mesh_msg);
+      }
+    }
+  }
   if (rc == LDPMP_SUCCESS) {
     rc = ldpmp_cli_read_geometry(in, &spec, &popt);
   }
@@ -274,7 +303,10 @@ int ldpmp_cmd_mesh(int argc, char **argv) {
   }
   /* output folder DIR/<name> */
   char name[1024], dir[4096];
-  const char *nm = opt_name ? opt_name : ldpmp_input_string(in, "output.name");
+  const char *nm = opt_name ? opt_name
+                 : (!run_file || ldpmp_input_has(in, "output.name"))
+                     ? ldpmp_input_string(in, "output.name")
+                     : NULL;
   if (nm) {
     snprintf(name, sizeof name, "%s", nm);
   } else {
@@ -292,7 +324,10 @@ int ldpmp_cmd_mesh(int argc, char **argv) {
     return LDPMP_EXIT_USAGE;
   }
   snprintf(dir, sizeof dir, "%s/%s",
-           opt_out ? opt_out : ldpmp_input_string(in, "output.dir"), name);
+           opt_out ? opt_out
+                   : ldpmp_input_string(in, run_file ? "output.directory"
+                                                     : "output.dir"),
+           name);
   int plot = !no_plot && ldpmp_input_bool(in, "output.plot");
   ldpmp_input_destroy(&in);
 

@@ -77,7 +77,7 @@ const ldpmp_key ldpmp_schema_particles[] = {
      .doc = "surface node spacing as a multiple of the local particle "
             "size: a surface node keeps this times the diameter of the "
             "particle nearest to it from the other surface nodes"},
-    {.name = "max_attempts", .type = LDPMP_KEY_INT, .def = "20000",
+    {.name = "max_attempts", .type = LDPMP_KEY_INT, .def = "1000",
      .range = "[1, inf)",
      .doc = "random sequential addition trials per particle; the first "
             "particle that finds no room and all smaller ones are placed "

@@ -70,12 +70,11 @@ static void cell_range(const hash_grid *g, const double x[3], double r,
   for (int k = 0; k < 3; k++) {
     double a = floor((x[k] - r - g->lo[k]) / g->h);
     double b = floor((x[k] + r - g->lo[k]) / g->h);
-    if (a < 0) {
-      a = 0;
-    }
-    if (b > (double)(g->n[k] - 1)) {
-      b = (double)(g->n[k] - 1);
-    }
+    double top = (double)(g->n[k] - 1);
+    /* clamp both ends: points on the far face of the box (surface nodes)
+     * fall one past the last cell when the box is a whole number of cells */
+    a = a < 0 ? 0 : (a > top ? top : a);
+    b = b < 0 ? 0 : (b > top ? top : b);
     c0[k] = (size_t)a;
     c1[k] = (size_t)(b < a ? a : b);
   }

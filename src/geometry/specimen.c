@@ -25,7 +25,7 @@ void ldpmp_particles_options_defaults(ldpmp_particles_options *o) {
   o->seed = 1;
   o->min_gap = -1.0;
   o->surface_spacing = 1.0;
-  o->max_attempts = 20000;
+  o->max_attempts = 1000;
   o->allow_shortfall = 0;
   o->max_sweeps = 2000;
   o->filler_fraction = 0.0;
@@ -589,8 +589,8 @@ int ldpmp_geometry_surface_nodes(const ldpmp_specimen *sp,
   size_t always = 0;
   int rc;
   if (sp->shape == LDPMP_SPECIMEN_CYLINDER) {
-    /* rings at one spacing: surface_spacing times the mean local size of
-     * a first set of rings at the candidate spacing */
+    /* rings at one spacing: 1.2 surface_spacing times the mean local size
+     * of a first set of rings at the candidate spacing */
     double sl = s;
     if (np > 0) {
       rc = cylinder_rings(sp, s, &p);
@@ -609,7 +609,11 @@ int ldpmp_geometry_surface_nodes(const ldpmp_specimen *sp,
       for (size_t k = 0; k < p.n; k++) {
         sum += dloc[k];
       }
-      sl = o->surface_spacing * sum / (double)p.n;
+      /* the ring lattice (pitch s sqrt(3)/2) has 1.15/s^2 nodes per unit
+       * area; the thinned faces (no two nodes closer than s) about
+       * 0.8/s^2: a 1.2 times larger ring spacing gives about the same
+       * density */
+      sl = 1.2 * o->surface_spacing * sum / (double)p.n;
       free(dloc);
       dloc = NULL;
       p.n = 0;
