@@ -8,9 +8,8 @@
  * LDPMP_BENCH_MESH_MAX=N limits the largest size (default 100000).
  * Then the placement alone: the dense packing (RSA + rearrangement) against
  * random sequential addition alone on the same diameters and seed, in a
- * 40 mm cube (Fuller 1-4 mm) at fractions 0.30-0.45; RSA with its former
- * budget of 20000 trials per particle, the dense packing with its default
- * (1000, then rearrangement). The ratio is printed where RSA reaches the
+ * 40 mm cube (Fuller 1-4 mm) at fractions 0.30-0.45, both with 20000
+ * trials per particle. The ratio is printed where RSA reaches the
  * fraction (target: within 3x). */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
@@ -142,8 +141,8 @@ int main(void) {
   for (int f = 0; f < 4; f++) {
     ldpmp_particles_options q = o;
     q.volume_fraction = fr[f];
-    /* RSA as it was before the rearrangement existed: 20000 trials per
-     * particle; the dense packing with its default budget (1000) */
+    /* RSA as it was before the rearrangement existed (20000 trials per
+     * particle, the default of both) */
     ldpmp_particles_options q_rsa = q;
     q_rsa.max_attempts = 20000;
     ldpmp_specimen cube = {LDPMP_SPECIMEN_BOX, {0.04, 0.04, 0.04}, 0, 0};

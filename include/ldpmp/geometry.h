@@ -21,7 +21,7 @@
  *     rearrangement separates all pairs;
  *  3. surface nodes (diameter d_min) are put on the vertices, edges and faces
  *     of the specimen (and the notch) at a spacing of surface_spacing times
- *     the diameter of the nearest particle;
+ *     d_min, or (surface_local) times the diameter of the nearest particle;
  *  4. the Delaunay tetrahedralisation of all nodes is built with Qhull; flat
  *     tetrahedra and, for the notched beam, tetrahedra inside the notch are
  *     removed;
@@ -72,13 +72,15 @@ typedef struct {
   uint64_t seed;           /**< RNG seed */
   double min_gap;          /**< minimum gap between particle surfaces (m);
                                 < 0 means 0.1 * d_min */
-  double surface_spacing;  /**< surface node spacing as a multiple of the
-                                local particle diameter (1); default 1 */
+  double surface_spacing;  /**< surface node spacing as a multiple of d_min
+                                (surface_local = 0) or of the local particle
+                                diameter (surface_local = 1) (1); default 1 */
   long max_attempts;       /**< RSA trials per particle before it is left
                                 to the rearrangement */
-  int allow_shortfall;     /**< nonzero: when the packing jams, warn and
-                                continue with the particles that do not
-                                overlap instead of failing */
+  int allow_shortfall;     /**< nonzero: random sequential addition alone
+                                (no rearrangement); at the first particle
+                                without room stop, warn and continue with
+                                the achieved fraction instead of failing */
   long max_sweeps;         /**< rearrangement sweeps before the packing is
                                 declared jammed */
   double filler_fraction;  /**< > 0: total filler volume fraction of the
@@ -87,10 +89,14 @@ typedef struct {
                                 share of the grading in [d_min, d_max]
                                 (ldpmp_psd_simulated_share) and
                                 volume_fraction is ignored */
+  int surface_local;       /**< nonzero: thin the surface nodes to a spacing
+                                tied to the local particle size (fewer
+                                surface nodes; softer near the surface,
+                                see docs/formulation.md) */
 } ldpmp_particles_options;
 
 /** Defaults: d 1..4 mm, Fuller n = 0.5, fraction 0.4, seed 1, gap auto,
- *  spacing 1, 1000 attempts, 2000 sweeps, no shortfall, no
+ *  spacing 1 (uniform), 20000 attempts, 2000 sweeps, no shortfall, no
  *  filler_fraction. */
 void ldpmp_particles_options_defaults(ldpmp_particles_options *o);
 
@@ -179,7 +185,9 @@ int ldpmp_psd_sample(const ldpmp_particles_options *opt, double target_volume,
  * @param[out] centres 3*placed (m), malloc'ed.
  * @param[out] placed count.
  * Fails with LDPMP_EFAILED (jammed: message gives the fraction the
- * non-overlapping particles reach) unless opt->allow_shortfall.
+ * non-overlapping particles reach). With opt->allow_shortfall: random
+ * sequential addition alone, stopping at the first particle without room
+ * (the placed ones are then the first *placed).
  */
 int ldpmp_geometry_place(const ldpmp_specimen *spec,
                          const ldpmp_particles_options *opt,
@@ -195,7 +203,8 @@ int ldpmp_geometry_place(const ldpmp_specimen *spec,
  * is closer than surface_spacing times the diameter of the particle whose
  * surface is nearest to it (the box and notch corners are always kept; the
  * cylinder's rings get one spacing, surface_spacing times the mean local
- * size). With np = 0 nothing is thinned (spacing surface_spacing * d_min).
+ * size). With np = 0 or opt->surface_local = 0 nothing is thinned
+ * (spacing surface_spacing * d_min).
  */
 int ldpmp_geometry_surface_nodes(const ldpmp_specimen *spec,
                                  const ldpmp_particles_options *opt,

@@ -74,10 +74,16 @@ const ldpmp_key ldpmp_schema_particles[] = {
             "surface"},
     {.name = "surface_spacing", .type = LDPMP_KEY_REAL, .unit = "1",
      .def = "1", .range = "(0, inf)",
-     .doc = "surface node spacing as a multiple of the local particle "
-            "size: a surface node keeps this times the diameter of the "
-            "particle nearest to it from the other surface nodes"},
-    {.name = "max_attempts", .type = LDPMP_KEY_INT, .def = "1000",
+     .doc = "surface node spacing as a multiple of d_min (surface_nodes "
+            "= \"uniform\") or of the local particle size (\"local\")"},
+    {.name = "surface_nodes", .type = LDPMP_KEY_ENUM, .def = "uniform",
+     .choices = "uniform|local",
+     .doc = "uniform: spacing surface_spacing * d_min; local: a surface "
+            "node keeps surface_spacing times the diameter of the particle "
+            "nearest to it from the other surface nodes (fewer surface "
+            "nodes, but the lattice is softer near the surface: E 10-20% "
+            "low in 10-14 mm cubes of 2-3.5 mm particles)"},
+    {.name = "max_attempts", .type = LDPMP_KEY_INT, .def = "20000",
      .range = "[1, inf)",
      .doc = "random sequential addition trials per particle; the first "
             "particle that finds no room and all smaller ones are placed "
@@ -87,8 +93,9 @@ const ldpmp_key ldpmp_schema_particles[] = {
      .doc = "rearrangement sweeps (pairwise overlap removal over all "
             "particles) before the packing counts as jammed"},
     {.name = "allow_shortfall", .type = LDPMP_KEY_BOOL, .def = "false",
-     .doc = "when the packing jams: continue (warning) with the particles "
-            "that do not overlap instead of failing"},
+     .doc = "random sequential addition alone, no rearrangement: at the "
+            "first particle that finds no room, stop placing and continue "
+            "(warning) with the fraction reached instead of failing"},
     {.name = NULL}};
 
 int ldpmp_cli_read_geometry(const ldpmp_input *in, ldpmp_specimen *spec,
@@ -198,6 +205,7 @@ int ldpmp_cli_read_geometry(const ldpmp_input *in, ldpmp_specimen *spec,
                    ? ldpmp_input_real(in, "particles.min_gap")
                    : -1.0;
   o->surface_spacing = ldpmp_input_real(in, "particles.surface_spacing");
+  o->surface_local = ldpmp_input_enum(in, "particles.surface_nodes") == 1;
   o->max_attempts = ldpmp_input_int(in, "particles.max_attempts");
   o->allow_shortfall = ldpmp_input_bool(in, "particles.allow_shortfall");
 

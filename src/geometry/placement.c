@@ -381,6 +381,8 @@ static int place(const ldpmp_specimen *spec, const ldpmp_particles_options *opt,
   double vol = 0.0;
   long attempts = 0;
   size_t n = 0, first_fail = count, unplaced = 0;
+  unsigned char *by_overlap = NULL; /* placed where it overlaps */
+  double *before = NULL;            /* centres before the rearrangement */
   ldpmp_progress *prog = NULL;
   if (count >= 20000 &&
       ldpmp_progress_create("particle placement", (double)count, &prog) !=
@@ -439,6 +441,17 @@ static int place(const ldpmp_specimen *spec, const ldpmp_particles_options *opt,
       memcpy(x, best, sizeof x);
       unplaced++;
       ok = 1;
+      if (!by_overlap) {
+        by_overlap = calloc(count, 1);
+        if (!by_overlap) {
+          ldpmp_progress_destroy(&prog);
+          free(centres);
+          free(radii);
+          grid_free(&g);
+          return LDPMP_ERROR(LDPMP_ENOMEM, "placement: out of memory");
+        }
+      }
+      by_overlap[n] = 1;
     }
     if (!ok) {
       ldpmp_progress_destroy(&prog);
@@ -472,6 +485,7 @@ static int place(const ldpmp_specimen *spec, const ldpmp_particles_options *opt,
     rc = grid_insert(&g, x, r + 0.5 * gap, (uint32_t)n);
     if (rc != LDPMP_SUCCESS) {
       ldpmp_progress_destroy(&prog);
+      free(by_overlap);
       free(centres);
       free(radii);
       grid_free(&g);
@@ -491,9 +505,17 @@ static int place(const ldpmp_specimen *spec, const ldpmp_particles_options *opt,
                    "%zu of %zu particles in %.3f s; rearranging to separate "
                    "the other %zu",
                    n - unplaced, n, ldpmp_geometry_now() - t_start, unplaced);
-    rc = relax(spec, &g, gap, clear, 0.01 * opt->d_min, centres, radii, n,
-               opt->max_sweeps, rng, &sweeps, &left);
+    before = malloc(3 * n * sizeof *before);
+    rc = before ? LDPMP_SUCCESS
+                : LDPMP_ERROR(LDPMP_ENOMEM, "placement: out of memory");
+    if (rc == LDPMP_SUCCESS) {
+      memcpy(before, centres, 3 * n * sizeof *before);
+      rc = relax(spec, &g, gap, clear, 0.01 * opt->d_min, centres, radii, n,
+                 opt->max_sweeps, rng, &sweeps, &left);
+    }
     if (rc != LDPMP_SUCCESS) {
+      free(before);
+      free(by_overlap);
       free(centres);
       free(radii);
       grid_free(&g);
@@ -501,31 +523,66 @@ static int place(const ldpmp_specimen *spec, const ldpmp_particles_options *opt,
     }
   }
   if (left > 0) {
-    /* jammed: keep the largest particles that do not overlap; the
+    /* jammed: keep the larger of two overlap-free sets: the largest
+     * particles that do not overlap after the rearrangement, or the ones
+     * RSA placed without overlap (at their positions before it); the
      * fraction they reach is what the message reports */
     grid_clear(&g);
-    size_t k = 0;
-    double kept = 0.0;
+    unsigned char *keep = calloc(n ? n : 1, 1);
+    if (!keep) {
+      free(before);
+      free(by_overlap);
+      free(centres);
+      free(radii);
+      grid_free(&g);
+      return LDPMP_ERROR(LDPMP_ENOMEM, "placement: out of memory");
+    }
+    double va = 0.0, vb = 0.0;
     for (size_t i = 0; i < n; i++) {
+      double vi = 4.0 / 3.0 * LDPMP_GEOM_PI * radii[i] * radii[i] * radii[i];
+      if (!by_overlap[i]) {
+        vb += vi;
+      }
       if (grid_free_at(&g, centres + 3 * i, radii[i], gap, centres, radii)) {
-        if (k != i) {
-          memmove(centres + 3 * k, centres + 3 * i, 3 * sizeof *centres);
-          radii[k] = radii[i];
-          diameters[k] = diameters[i];
-        }
-        rc = grid_insert(&g, centres + 3 * k, radii[k] + 0.5 * gap,
-                         (uint32_t)k);
+        keep[i] = 1;
+        va += vi;
+        rc = grid_insert(&g, centres + 3 * i, radii[i] + 0.5 * gap,
+                         (uint32_t)i);
         if (rc != LDPMP_SUCCESS) {
+          free(keep);
+          free(before);
+          free(by_overlap);
           free(centres);
           free(radii);
           grid_free(&g);
           return rc;
         }
-        kept += 4.0 / 3.0 * LDPMP_GEOM_PI * radii[k] * radii[k] * radii[k];
-        k++;
       }
     }
+    if (vb > va) {
+      memcpy(centres, before, 3 * n * sizeof *centres);
+      for (size_t i = 0; i < n; i++) {
+        keep[i] = !by_overlap[i];
+      }
+    }
+    size_t k = 0;
+    double kept = 0.0;
+    for (size_t i = 0; i < n; i++) {
+      if (!keep[i]) {
+        continue;
+      }
+      if (k != i) {
+        memmove(centres + 3 * k, centres + 3 * i, 3 * sizeof *centres);
+        radii[k] = radii[i];
+        diameters[k] = diameters[i];
+      }
+      kept += 4.0 / 3.0 * LDPMP_GEOM_PI * radii[k] * radii[k] * radii[k];
+      k++;
+    }
+    free(keep);
     if (!opt->allow_shortfall) {
+      free(before);
+      free(by_overlap);
       free(centres);
       free(radii);
       grid_free(&g);
@@ -560,6 +617,8 @@ static int place(const ldpmp_specimen *spec, const ldpmp_particles_options *opt,
                    n, sweeps, ldpmp_geometry_now() - t_start);
   }
   grid_free(&g);
+  free(before);
+  free(by_overlap);
   /* the diameters of the kept particles follow the order of centres; with
    * rearrangement they are all particles (converged) or a subset (jammed) */
   if (stats) {
@@ -580,7 +639,10 @@ int ldpmp_geometry_place(const ldpmp_specimen *spec,
                          double *diameters, size_t count, ldpmp_rng *rng,
                          double **centres, size_t *placed,
                          ldpmp_geometry_stats *stats) {
-  return place(spec, opt, diameters, count, rng, 1, centres, placed, stats);
+  /* a shortfall accepted up front: what random sequential addition reaches
+   * (the behaviour, and the meshes, from before the rearrangement) */
+  return place(spec, opt, diameters, count, rng, !opt->allow_shortfall,
+               centres, placed, stats);
 }
 
 int ldpmp_geometry_place_rsa(const ldpmp_specimen *spec,

@@ -25,10 +25,11 @@ void ldpmp_particles_options_defaults(ldpmp_particles_options *o) {
   o->seed = 1;
   o->min_gap = -1.0;
   o->surface_spacing = 1.0;
-  o->max_attempts = 1000;
+  o->max_attempts = 20000;
   o->allow_shortfall = 0;
   o->max_sweeps = 2000;
   o->filler_fraction = 0.0;
+  o->surface_local = 0;
 }
 
 double ldpmp_geometry_gap(const ldpmp_particles_options *o) {
@@ -592,7 +593,7 @@ int ldpmp_geometry_surface_nodes(const ldpmp_specimen *sp,
     /* rings at one spacing: 1.2 surface_spacing times the mean local size
      * of a first set of rings at the candidate spacing */
     double sl = s;
-    if (np > 0) {
+    if (np > 0 && o->surface_local) {
       rc = cylinder_rings(sp, s, &p);
       if (rc == LDPMP_SUCCESS) {
         dloc = malloc((p.n ? p.n : 1) * sizeof *dloc);
@@ -627,7 +628,7 @@ int ldpmp_geometry_surface_nodes(const ldpmp_specimen *sp,
     rc = box_surface(sp, s, rng, &p);
     always = sp->shape == LDPMP_SPECIMEN_NOTCHED ? 16 : 8;
   }
-  if (rc == LDPMP_SUCCESS && np > 0) {
+  if (rc == LDPMP_SUCCESS && np > 0 && o->surface_local) {
     dloc = malloc((p.n ? p.n : 1) * sizeof *dloc);
     rc = dloc ? ldpmp_geometry_local_size(sp, o, centres, diameters, np, p.x,
                                           p.n, dloc)
