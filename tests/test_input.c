@@ -81,6 +81,137 @@ static void expect_error(const char *what, const char *text, int line,
   }
 }
 
+
+/* Real keys get the value written, whatever the size of an integer
+ * literal; integer keys get it exactly or an error naming them. libconfig
+ * 1.5 alone truncates a literal without suffix to 32 bits. */
+static void test_integer_literals(void) {
+  static const struct {
+    const char *literal;
+    double want; /* the decimal value, rounded once to double */
+  } reals[] = {
+      {"5000000000", 5e9},
+      {"3000000000", 3e9},
+      {"2147483648", 2147483648.0},
+      {"9007199254740993", 9007199254740992.0}, /* 2^53 + 1: a tie, to even */
+      {"100000000000000000000000000000", 1e29},
+      {"5000000000L", 5e9},
+      {"0x140000000", 5368709120.0},
+      {"99999999999999999999999L", 1e23},
+  };
+  for (size_t i = 0; i < sizeof reals / sizeof reals[0]; i++) {
+    char text[256];
+    snprintf(text, sizeof text,
+             "# 5000000000 in a comment\nmaterial = {\n  E = %s;\n};\n"
+             "solver = { label = \"5000000000\"; };\n",
+             reals[i].literal);
+    ldpmp_input *in = NULL;
+    int rc = ldpmp_input_parse_string(text, "int.cfg", schema, &in);
+    tap_ok(rc == LDPMP_SUCCESS && ldpmp_input_real(in, "material.E") ==
+                                      reals[i].want,
+           "real key E = %s reads %.17g (got %.17g; %s)", reals[i].literal,
+           reals[i].want, rc == LDPMP_SUCCESS ? ldpmp_input_real(in, "material.E")
+                                              : NAN,
+           rc == LDPMP_SUCCESS ? "ok" : ldpmp_error_message());
+    if (rc == LDPMP_SUCCESS) {
+      tap_ok(strcmp(ldpmp_input_string(in, "solver.label"), "5000000000") == 0,
+             "a number inside a string is left as written");
+    }
+    ldpmp_input_destroy(&in);
+  }
+  /* integer keys: exact value in messages, the right key named */
+  expect_error("int key past 32 bits",
+               "material = { E = 1.0; };\nsolver = {\n steps = 2000000000000; };\n",
+               3, "solver.steps", "value 2000000000000 out of range [1, 1000000]");
+  expect_error("int key at INT64_MAX (L suffix)",
+               "material = { E = 1.0; };\nsolver = {\n steps = 9223372036854775807L;\n"
+               " label = \"x\"; };\n",
+               3, "solver.steps", "value 9223372036854775807 out of range");
+  expect_error("int key past 64 bits", "material = { E = 1.0; };\nsolver = {\n"
+               " steps = 99999999999999999999; };\n",
+               3, "solver.steps", "too large");
+  expect_error("int key past 64 bits with L suffix",
+               "material = { E = 1.0; };\nsolver = {\n steps = 9223372036854775808L; };\n",
+               3, "solver.steps", "too large");
+  expect_error("negative int key past 32 bits",
+               "material = { E = 1.0; };\nsolver = {\n steps = -3000000000; };\n",
+               3, "solver.steps", "value -3000000000 out of range");
+  expect_error("hex int key past 32 bits",
+               "material = { E = 1.0; };\nsolver = {\n steps = 0x100000001; };\n",
+               3, "solver.steps", "value 4294967297 out of range");
+  ldpmp_input *in = NULL;
+  int rc = ldpmp_input_parse_string(
+      "material = { E = 1.0; };\nsolver = { steps = 1000000; };\n", "int.cfg",
+      schema, &in);
+  tap_ok(rc == LDPMP_SUCCESS && ldpmp_input_int(in, "solver.steps") == 1000000,
+         "int key at the top of its range accepted");
+  ldpmp_input_destroy(&in);
+}
+
+/* What is not a libconfig text file is refused with its real cause. */
+static void test_not_an_input_file(void) {
+  ldpmp_input *in = NULL;
+  char dir[] = "/tmp/ldpmp-test-input-XXXXXX";
+  if (!mkdtemp(dir)) {
+    tap_ok(0, "mkdtemp");
+    return;
+  }
+  ldpmp_error_clear();
+  int rc = ldpmp_input_open(dir, schema, &in);
+  char want[300];
+  snprintf(want, sizeof want, "%s:1: is a directory", dir);
+  tap_ok(rc == LDPMP_EINPUT && strstr(ldpmp_error_message(), want),
+         "a directory is refused as a directory (%s)", ldpmp_error_message());
+
+  char path[128];
+  snprintf(path, sizeof path, "%s/nul.cfg", dir);
+  FILE *f = fopen(path, "wb");
+  fwrite("material = { E = 1.0; };\n#\0garbage\n", 1, 36, f);
+  fclose(f);
+  rc = ldpmp_input_open(path, schema, &in);
+  snprintf(want, sizeof want, "%s:2: binary data", path);
+  tap_ok(rc == LDPMP_EINPUT && strstr(ldpmp_error_message(), want),
+         "a NUL byte is reported as binary data (%s)", ldpmp_error_message());
+  remove(path);
+  rmdir(dir);
+
+  expect_error("@include", "material = { E = 1.0; };\n@include \"/etc/passwd\"\n", 2,
+               NULL, "@include: not supported");
+}
+
+/* A 16 MB line and a 16 MB key name are read in time linear in their size;
+ * libconfig's FILE reader takes over 100 s on them. The alarm bounds the
+ * time (it is a hang detector, not a timing). */
+static void test_long_lines(void) {
+  const size_t n = (size_t)16 << 20;
+  char path[] = "/tmp/ldpmp-test-long-XXXXXX";
+  int fd = mkstemp(path);
+  if (fd < 0) {
+    tap_ok(0, "mkstemp");
+    return;
+  }
+  FILE *f = fdopen(fd, "w");
+  fputs("material = { E = 1.0; };\nsolver = { label = \"", f);
+  for (size_t i = 0; i < n; i++) {
+    fputc('a' + (int)(i % 26), f);
+  }
+  fputs("\"; };\n", f);
+  fputs("x", f);
+  for (size_t i = 0; i < n; i++) {
+    fputc('b', f);
+  }
+  fputs(" = 1;\n", f);
+  fclose(f);
+  alarm(60);
+  ldpmp_input *in = NULL;
+  int rc = ldpmp_input_open(path, schema, &in);
+  alarm(0);
+  tap_ok(rc == LDPMP_EINPUT && strstr(ldpmp_error_message(), ":3: xbbbb") &&
+             strstr(ldpmp_error_message(), "unknown key"),
+         "16 MB string and 16 MB key name read; the key reported at line 3");
+  remove(path);
+}
+
 int main(void) {
   
   ldpmp_input *in = NULL;
@@ -187,6 +318,10 @@ int main(void) {
                "solver.sieve.[1]", "out of range [0, 1]");
   expect_error("group given as a value", "material = 3.0;\n", 1, "material",
                "expected a group");
+
+  test_integer_literals();
+  test_not_an_input_file();
+  test_long_lines();
 
   /* a file that does not exist */
   rc = ldpmp_input_open("/nonexistent/ldpmp.cfg", schema, &in);

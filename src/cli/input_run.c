@@ -67,7 +67,8 @@ static const ldpmp_key segment_keys[] = {
     {.name = "duration", .type = LDPMP_KEY_REAL, .unit = "s", .required = 1,
      .range = "(0, inf)", .doc = "segment duration (real time matters: "
                                  "viscoelasticity)"},
-    {.name = "steps", .type = LDPMP_KEY_INT, .def = "10", .range = "[1, inf)",
+    {.name = "steps", .type = LDPMP_KEY_INT, .def = "10",
+     .range = "[1, 1000000]",
      .doc = "number of time steps in the segment"},
     {.name = "growth", .type = LDPMP_KEY_REAL, .def = "1", .range = "(0, inf)",
      .doc = "ratio of consecutive time steps (> 1: geometric growth for "
@@ -258,9 +259,6 @@ int ldpmp_cli_read_run(const ldpmp_input *in, ldpmp_run_config *cfg) {
     ld->segment[s].steps = ldpmp_input_int(in, p);
     snprintf(p, sizeof p, "loading.segments.[%zu].growth", s);
     ld->segment[s].growth = ldpmp_input_real(in, p);
-    if (ld->segment[s].steps > 1000000) {
-      return ldpmp_input_error(in, p, "at most 1e6 steps per segment");
-    }
   }
   if (ldpmp_input_has(in, "loading.indirect") && ld->segment_count != 1) {
     return ldpmp_input_error(in, "loading.segments",

@@ -1,7 +1,8 @@
 /*
  * ldpmp io: validated input files. The only file that includes libconfig.
  *
- * The file is parsed by libconfig, then walked together with the schema:
+ * The file's text is read and prepared by input_text.c (one-piece read,
+ * integer literals made exact), parsed by libconfig from memory, then walked together with the schema:
  * every member must be declared (else: unknown key, with the closest valid
  * name suggested), have the declared type, lie in the declared range or
  * enumeration, and every required key must be present. Messages read
@@ -11,6 +12,7 @@
 #include <assert.h>
 #include <ctype.h>
 #include <errno.h>
+#include <limits.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -19,7 +21,7 @@
 
 #include <libconfig.h>
 
-#include "ldpmp/input.h"
+#include "input_impl.h"
 
 struct ldpmp_input {
   config_t cfg;
@@ -169,28 +171,6 @@ int ldpmp_input_error(const ldpmp_input *in, const char *path, const char *fmt,
   return input_error_at(in, ldpmp_input_line(in, path), path, "%s", msg);
 }
 
-static const char *type_name(ldpmp_key_type t) {
-  switch (t) {
-  case LDPMP_KEY_REAL:
-    return "a number";
-  case LDPMP_KEY_INT:
-    return "an integer";
-  case LDPMP_KEY_BOOL:
-    return "true or false";
-  case LDPMP_KEY_STRING:
-    return "a string";
-  case LDPMP_KEY_ENUM:
-    return "a string";
-  case LDPMP_KEY_GROUP:
-    return "a group { ... }";
-  case LDPMP_KEY_LIST:
-    return "a list of groups ( { ... }, ... )";
-  case LDPMP_KEY_REAL_ARRAY:
-    return "an array of numbers [ ... ]";
-  default:
-    return "?";
-  }
-}
 
 static const char *setting_type_name(int t) {
   switch (t) {
@@ -214,106 +194,6 @@ static const char *setting_type_name(int t) {
   }
 }
 
-/* Levenshtein distance of two short strings. */
-static size_t edit_distance(const char *a, const char *b) {
-  size_t la = strlen(a), lb = strlen(b);
-  if (la > 63 || lb > 63) {
-    return 64;
-  }
-  size_t row[64];
-  for (size_t j = 0; j <= lb; j++) {
-    row[j] = j;
-  }
-  for (size_t i = 1; i <= la; i++) {
-    size_t diag = row[0];
-    row[0] = i;
-    for (size_t j = 1; j <= lb; j++) {
-      size_t up = row[j];
-      size_t cost = tolower((unsigned char)a[i - 1]) ==
-                            tolower((unsigned char)b[j - 1])
-                        ? 0
-                        : 1;
-      size_t best = diag + cost;
-      if (row[j] + 1 < best) {
-        best = row[j] + 1;
-      }
-      if (row[j - 1] + 1 < best) {
-        best = row[j - 1] + 1;
-      }
-      row[j] = best;
-      diag = up;
-    }
-  }
-  return row[lb];
-}
-
-static const char *closest_key(const ldpmp_key *table, const char *name) {
-  const char *best = NULL;
-  size_t best_d = (size_t)-1;
-  for (const ldpmp_key *k = table; k && k->name; k++) {
-    size_t d = edit_distance(name, k->name);
-    if (d < best_d) {
-      best_d = d;
-      best = k->name;
-    }
-  }
-  size_t len = strlen(name);
-  size_t limit = len <= 3 ? 1 : len <= 6 ? 2 : 3;
-  return best_d <= limit ? best : NULL;
-}
-
-/* ------------------------------------------------------------- ranges */
-
-typedef struct {
-  double lo, hi;
-  int lo_open, hi_open;
-} range_spec;
-
-static int parse_range(const char *text, range_spec *r) {
-  const char *p = text;
-  while (isspace((unsigned char)*p)) {
-    p++;
-  }
-  if (*p != '(' && *p != '[') {
-    return -1;
-  }
-  r->lo_open = *p == '(';
-  char *end;
-  r->lo = strtod(p + 1, &end);
-  if (end == p + 1) {
-    return -1;
-  }
-  p = end;
-  while (isspace((unsigned char)*p) || *p == ',') {
-    p++;
-  }
-  r->hi = strtod(p, &end);
-  if (end == p) {
-    return -1;
-  }
-  p = end;
-  while (isspace((unsigned char)*p)) {
-    p++;
-  }
-  if (*p != ')' && *p != ']') {
-    return -1;
-  }
-  r->hi_open = *p == ')';
-  return 0;
-}
-
-static int in_range(const range_spec *r, double v) {
-  if (isnan(v)) {
-    return 0;
-  }
-  if (r->lo_open ? !(v > r->lo) : !(v >= r->lo)) {
-    return 0;
-  }
-  if (r->hi_open ? !(v < r->hi) : !(v <= r->hi)) {
-    return 0;
-  }
-  return 1;
-}
 
 static int is_number_setting(const config_setting_t *s) {
   int t = config_setting_type(s);
@@ -335,28 +215,64 @@ static double setting_number(const config_setting_t *s) {
 static int check_number(const ldpmp_input *in, const ldpmp_key *key,
                         const config_setting_t *s, const char *path) {
   int line = config_setting_source_line(s);
+  int t = config_setting_type(s);
   if (!is_number_setting(s)) {
     return input_error_at(in, line, path, "expected %s, got %s",
                           key->type == LDPMP_KEY_INT ? "an integer"
                                                      : "a number",
-                          setting_type_name(config_setting_type(s)));
+                          setting_type_name(t));
   }
-  if (key->type == LDPMP_KEY_INT &&
-      config_setting_type(s) == CONFIG_TYPE_FLOAT) {
+  if (key->type == LDPMP_KEY_INT && t == CONFIG_TYPE_FLOAT) {
+    double f = config_setting_get_float(s);
+    if (isfinite(f) && f == floor(f) && fabs(f) >= 0x1p63) {
+      /* an integer literal past 64 bits arrives here as a real */
+      return input_error_at(in, line, path,
+                            "integer %.17g too large (at most %lld in "
+                            "magnitude%s%s)",
+                            f, LLONG_MAX, key->range ? "; range " : "",
+                            key->range ? key->range : "");
+    }
     return input_error_at(in, line, path, "expected an integer, got %.17g",
-                          config_setting_get_float(s));
+                          f);
+  }
+  if (key->type == LDPMP_KEY_INT) {
+    long long iv = t == CONFIG_TYPE_INT64 ? config_setting_get_int64(s)
+                                          : config_setting_get_int(s);
+    if (iv < LONG_MIN || iv > LONG_MAX) {
+      return input_error_at(in, line, path,
+                            "integer %lld too large for this platform's long",
+                            iv);
+    }
+    if (key->range) {
+      ldpmp_input_range r;
+      if (ldpmp_input_range_parse(key->range, &r) != 0) {
+        return LDPMP_ERROR(LDPMP_EINVAL, "schema: bad range '%s' for %s",
+                           key->range, path);
+      }
+      /* long double holds every 64-bit integer exactly: 2^63-1 is not
+       * rounded into a range that ends below it */
+      long double x = (long double)iv;
+      int below = r.lo_open ? !(x > r.lo) : !(x >= r.lo);
+      int above = r.hi_open ? !(x < r.hi) : !(x <= r.hi);
+      if (below || above) {
+        return input_error_at(in, line, path, "value %lld out of range %s%s%s",
+                              iv, key->range, key->unit ? " " : "",
+                              key->unit ? key->unit : "");
+      }
+    }
+    return LDPMP_SUCCESS;
   }
   double v = setting_number(s);
   if (!isfinite(v)) {
     return input_error_at(in, line, path, "expected a finite number");
   }
   if (key->range) {
-    range_spec r;
-    if (parse_range(key->range, &r) != 0) {
+    ldpmp_input_range r;
+    if (ldpmp_input_range_parse(key->range, &r) != 0) {
       return LDPMP_ERROR(LDPMP_EINVAL, "schema: bad range '%s' for %s",
                          key->range, path);
     }
-    if (!in_range(&r, v)) {
+    if (!ldpmp_input_range_contains(&r, v)) {
       return input_error_at(in, line, path,
                             "value %.6g out of range %s%s%s", v, key->range,
                             key->unit ? " " : "", key->unit ? key->unit : "");
@@ -389,24 +305,16 @@ static int check_choice(const ldpmp_input *in, const ldpmp_key *key,
 static int validate_group(const ldpmp_input *in, const config_setting_t *group,
                           const ldpmp_key *table, const char *prefix);
 
-static void join_path(char *out, size_t size, const char *prefix,
-                      const char *name) {
-  if (prefix[0]) {
-    snprintf(out, size, "%s.%s", prefix, name);
-  } else {
-    snprintf(out, size, "%s", name);
-  }
-}
 
 /* A required key inside an absent group is missing as well. */
 static int check_required_absent(const ldpmp_input *in, const ldpmp_key *table,
                                  const char *prefix, int line) {
   for (const ldpmp_key *k = table; k && k->name; k++) {
     char path[512];
-    join_path(path, sizeof path, prefix, k->name);
+    ldpmp_input_join_path(path, sizeof path, prefix, k->name);
     if (k->required) {
       return input_error_at(in, line, path, "missing required key (%s%s%s)",
-                            type_name(k->type), k->unit ? ", " : "",
+                            ldpmp_input_type_name(k->type), k->unit ? ", " : "",
                             k->unit ? k->unit : "");
     }
     if (k->type == LDPMP_KEY_GROUP) {
@@ -515,14 +423,14 @@ static int validate_group(const ldpmp_input *in, const config_setting_t *group,
     const config_setting_t *s = config_setting_get_elem(group, (unsigned)i);
     const char *name = config_setting_name(s);
     char path[512];
-    join_path(path, sizeof path, prefix, name ? name : "?");
+    ldpmp_input_join_path(path, sizeof path, prefix, name ? name : "?");
     const ldpmp_key *key = name ? schema_find_n(table, name, strlen(name))
                                 : NULL;
     if (!key) {
-      const char *hint = name ? closest_key(table, name) : NULL;
+      const char *hint = name ? ldpmp_input_closest_key(table, name) : NULL;
       if (hint) {
         char hpath[512];
-        join_path(hpath, sizeof hpath, prefix, hint);
+        ldpmp_input_join_path(hpath, sizeof hpath, prefix, hint);
         return input_error_at(in, config_setting_source_line(s), path,
                               "unknown key; did you mean '%s'?", hpath);
       }
@@ -538,10 +446,10 @@ static int validate_group(const ldpmp_input *in, const config_setting_t *group,
       continue;
     }
     char path[512];
-    join_path(path, sizeof path, prefix, k->name);
+    ldpmp_input_join_path(path, sizeof path, prefix, k->name);
     if (k->required) {
       return input_error_at(in, line, path, "missing required key (%s%s%s)",
-                            type_name(k->type), k->unit ? ", " : "",
+                            ldpmp_input_type_name(k->type), k->unit ? ", " : "",
                             k->unit ? k->unit : "");
     }
     if (k->type == LDPMP_KEY_GROUP) {
@@ -557,19 +465,14 @@ static int finish_open(ldpmp_input *in, int ok, ldpmp_input **out) {
   if (!ok) {
     const char *text = config_error_text(&in->cfg);
     int line = config_error_line(&in->cfg);
-    int rc;
-    if (config_error_type(&in->cfg) == CONFIG_ERR_FILE_IO) {
-      rc = LDPMP_ERROR(LDPMP_EIO, "%s: cannot read file: %s", in->filename,
-                       strerror(errno));
-    } else {
-      const char *hint =
-          text && strstr(text, "mismatched element type")
-              ? " (all numbers in an array must be of one kind: write 1.0, "
-                "not 1, next to reals)"
-              : "";
-      rc = LDPMP_ERROR(LDPMP_EINPUT, "%s:%d: syntax error: %s%s",
-                       in->filename, line, text ? text : "?", hint);
-    }
+    const char *hint =
+        text && strstr(text, "mismatched element type")
+            ? " (all numbers in an array must be of one kind: write 1.0, "
+              "not 1, next to reals)"
+            : "";
+    int rc = LDPMP_ERROR(LDPMP_EINPUT, "%s:%d: syntax error: %s%s",
+                         in->filename, line > 0 ? line : 1, text ? text : "?",
+                         hint);
     ldpmp_input_destroy(&in);
     return rc;
   }
@@ -600,32 +503,38 @@ static int input_new(const char *name, const ldpmp_key *schema,
   return LDPMP_SUCCESS;
 }
 
+/* Parse @p text (len bytes) from memory, after ldpmp_input_text_prepare;
+ * frees nothing of the caller's. */
+static int parse_text(const char *name, const char *text, size_t len,
+                      const ldpmp_key *schema, ldpmp_input **out) {
+  char *prepared = NULL;
+  LDPMP_CHECK(ldpmp_input_text_prepare(name, text, len, &prepared));
+  ldpmp_input *in = NULL;
+  int rc = input_new(name, schema, &in);
+  if (rc != LDPMP_SUCCESS) {
+    free(prepared);
+    return rc;
+  }
+  int ok = config_read_string(&in->cfg, prepared) == CONFIG_TRUE;
+  free(prepared);
+  return finish_open(in, ok, out);
+}
+
 int ldpmp_input_open(const char *path, const ldpmp_key *schema,
                      ldpmp_input **out) {
   *out = NULL;
-  FILE *f = fopen(path, "r");
-  if (!f) {
-    return LDPMP_ERROR(LDPMP_EIO, "%s: cannot open input file: %s", path,
-                       strerror(errno));
-  }
-  ldpmp_input *in = NULL;
-  int rc = input_new(path, schema, &in);
-  if (rc != LDPMP_SUCCESS) {
-    fclose(f);
-    return rc;
-  }
-  int ok = config_read(&in->cfg, f) == CONFIG_TRUE;
-  fclose(f);
-  return finish_open(in, ok, out);
+  char *text = NULL;
+  size_t len = 0;
+  LDPMP_CHECK(ldpmp_input_text_read(path, &text, &len));
+  int rc = parse_text(path, text, len, schema, out);
+  free(text);
+  return rc;
 }
 
 int ldpmp_input_parse_string(const char *text, const char *name,
                              const ldpmp_key *schema, ldpmp_input **out) {
   *out = NULL;
-  ldpmp_input *in = NULL;
-  LDPMP_CHECK(input_new(name, schema, &in));
-  int ok = config_read_string(&in->cfg, text) == CONFIG_TRUE;
-  return finish_open(in, ok, out);
+  return parse_text(name ? name : "(input)", text, strlen(text), schema, out);
 }
 
 void ldpmp_input_destroy(ldpmp_input **in) {
@@ -653,6 +562,10 @@ int ldpmp_input_line(const ldpmp_input *in, const char *path) {
 
 const char *ldpmp_input_filename(const ldpmp_input *in) {
   return in->filename;
+}
+
+const ldpmp_key *ldpmp_input_schema(const ldpmp_input *in) {
+  return in->schema;
 }
 
 static const ldpmp_key *lookup(const ldpmp_input *in, const char *path,
@@ -752,232 +665,3 @@ size_t ldpmp_input_count(const ldpmp_input *in, const char *path) {
   return 0;
 }
 
-/* ------------------------------------------------------ schema printing */
-
-static void print_keys(FILE *f, const ldpmp_key *table, const char *prefix,
-                       int markdown, int depth) {
-  for (const ldpmp_key *k = table; k && k->name; k++) {
-    char path[512];
-    join_path(path, sizeof path, prefix, k->name);
-    if (k->type == LDPMP_KEY_LIST) {
-      char epath[520];
-      snprintf(epath, sizeof epath, "%s.[i]", path);
-      if (markdown) {
-        fprintf(f, "| `%s` | list of groups%s | | %s | | %s |\n", path,
-                k->required ? ", required" : "", "", k->doc ? k->doc : "");
-      } else {
-        fprintf(f, "  %-40s list%s  %s\n", path,
-                k->required ? " (required)" : "", k->doc ? k->doc : "");
-      }
-      print_keys(f, k->children, epath, markdown, depth + 1);
-      continue;
-    }
-    if (k->type == LDPMP_KEY_GROUP) {
-      if (markdown) {
-        fprintf(f, "| `%s` | group%s | | | | %s |\n", path,
-                k->required ? ", required" : "", k->doc ? k->doc : "");
-      } else {
-        fprintf(f, "  %-40s group%s  %s\n", path,
-                k->required ? " (required)" : "", k->doc ? k->doc : "");
-      }
-      print_keys(f, k->children, path, markdown, depth + 1);
-      continue;
-    }
-    const char *tname = k->type == LDPMP_KEY_REAL    ? "real"
-                        : k->type == LDPMP_KEY_INT   ? "integer"
-                        : k->type == LDPMP_KEY_BOOL  ? "bool"
-                        : k->type == LDPMP_KEY_ENUM  ? "enum"
-                        : k->type == LDPMP_KEY_STRING ? "string"
-                                                      : "real array";
-    char range[256] = "";
-    if (k->type == LDPMP_KEY_ENUM && k->choices) {
-      snprintf(range, sizeof range, "%s", k->choices);
-      if (markdown) { /* '|' would split a markdown table cell */
-        for (char *c = range; *c; c++) {
-          if (*c == '|') {
-            *c = '/';
-          }
-        }
-      }
-    } else if (k->range) {
-      snprintf(range, sizeof range, "%s", k->range);
-    }
-    if (markdown) {
-      fprintf(f, "| `%s` | %s%s | %s | %s | %s | %s |\n", path, tname,
-              k->required ? ", required" : "", k->unit ? k->unit : "",
-              k->def ? k->def : "", range, k->doc ? k->doc : "");
-    } else {
-      fprintf(f, "  %-40s %-8s %-6s", path, tname, k->unit ? k->unit : "");
-      if (k->required) {
-        fprintf(f, " required");
-      } else if (k->def) {
-        fprintf(f, " default %s", k->def);
-      }
-      if (range[0]) {
-        fprintf(f, " in %s", range);
-      }
-      fprintf(f, "\n  %-40s   %s\n", "", k->doc ? k->doc : "");
-    }
-  }
-}
-
-static int schema_markdown_override = 0;
-
-void ldpmp_input_set_schema_markdown(int markdown) {
-  schema_markdown_override = markdown;
-}
-
-void ldpmp_input_print_schema(FILE *f, const ldpmp_key *schema,
-                              const char *prefix, int markdown) {
-  markdown = markdown || schema_markdown_override;
-  if (markdown) {
-    fprintf(f, "| key | type | unit | default | range / choices | meaning |\n"
-               "|---|---|---|---|---|---|\n");
-  }
-  print_keys(f, schema, prefix ? prefix : "", markdown, 0);
-}
-
-/* ----------------------------------------------------------- round trip */
-
-static void write_string(FILE *f, const char *s) {
-  fputc('"', f);
-  for (; *s; s++) {
-    if (*s == '"' || *s == '\\') {
-      fputc('\\', f);
-      fputc(*s, f);
-    } else if (*s == '\n') {
-      fputs("\\n", f);
-    } else if (*s == '\t') {
-      fputs("\\t", f);
-    } else if ((unsigned char)*s < 0x20) {
-      fprintf(f, "\\x%02x", (unsigned char)*s);
-    } else {
-      fputc(*s, f);
-    }
-  }
-  fputc('"', f);
-}
-
-static void write_real(FILE *f, double v) {
-  char buf[64];
-  snprintf(buf, sizeof buf, "%.17g", v);
-  /* keep it a float for libconfig */
-  if (!strpbrk(buf, ".eEn")) {
-    strcat(buf, ".0");
-  }
-  fputs(buf, f);
-}
-
-static void write_group(const ldpmp_input *in, FILE *f, const ldpmp_key *table,
-                        const char *prefix, int indent);
-
-static void write_key(const ldpmp_input *in, FILE *f, const ldpmp_key *k,
-                      const char *path, int indent) {
-  switch (k->type) {
-  case LDPMP_KEY_REAL:
-    if (!ldpmp_input_has(in, path) && !k->def) {
-      return;
-    }
-    fprintf(f, "%*s%s = ", indent, "", k->name);
-    write_real(f, ldpmp_input_real(in, path));
-    fputs(";\n", f);
-    return;
-  case LDPMP_KEY_INT:
-    if (!ldpmp_input_has(in, path) && !k->def) {
-      return;
-    }
-    fprintf(f, "%*s%s = %ld;\n", indent, "", k->name,
-            ldpmp_input_int(in, path));
-    return;
-  case LDPMP_KEY_BOOL:
-    if (!ldpmp_input_has(in, path) && !k->def) {
-      return;
-    }
-    fprintf(f, "%*s%s = %s;\n", indent, "", k->name,
-            ldpmp_input_bool(in, path) ? "true" : "false");
-    return;
-  case LDPMP_KEY_STRING:
-  case LDPMP_KEY_ENUM: {
-    const char *v = ldpmp_input_string(in, path);
-    if (!v) {
-      return;
-    }
-    fprintf(f, "%*s%s = ", indent, "", k->name);
-    write_string(f, v);
-    fputs(";\n", f);
-    return;
-  }
-  case LDPMP_KEY_GROUP:
-    fprintf(f, "%*s%s = {\n", indent, "", k->name);
-    write_group(in, f, k->children, path, indent + 2);
-    fprintf(f, "%*s};\n", indent, "");
-    return;
-  case LDPMP_KEY_LIST: {
-    size_t n = ldpmp_input_count(in, path);
-    if (!ldpmp_input_has(in, path)) {
-      return;
-    }
-    fprintf(f, "%*s%s = (\n", indent, "", k->name);
-    for (size_t i = 0; i < n; i++) {
-      char epath[640];
-      snprintf(epath, sizeof epath, "%s.[%zu]", path, i);
-      fprintf(f, "%*s{\n", indent + 2, "");
-      write_group(in, f, k->children, epath, indent + 4);
-      fprintf(f, "%*s}%s\n", indent + 2, "", i + 1 < n ? "," : "");
-    }
-    fprintf(f, "%*s);\n", indent, "");
-    return;
-  }
-  case LDPMP_KEY_REAL_ARRAY: {
-    if (!ldpmp_input_has(in, path)) {
-      return;
-    }
-    size_t n = ldpmp_input_count(in, path);
-    fprintf(f, "%*s%s = [", indent, "", k->name);
-    for (size_t i = 0; i < n; i++) {
-      char epath[640];
-      snprintf(epath, sizeof epath, "%s.[%zu]", path, i);
-      fputs(i ? ", " : " ", f);
-      config_setting_t *s = NULL;
-      resolve(in, epath, &s, NULL);
-      write_real(f, s ? setting_number(s) : NAN);
-    }
-    fputs(" ];\n", f);
-    return;
-  }
-  default:
-    return;
-  }
-}
-
-static void write_group(const ldpmp_input *in, FILE *f, const ldpmp_key *table,
-                        const char *prefix, int indent) {
-  for (const ldpmp_key *k = table; k && k->name; k++) {
-    char path[512];
-    join_path(path, sizeof path, prefix, k->name);
-    write_key(in, f, k, path, indent);
-  }
-}
-
-int ldpmp_input_write(const ldpmp_input *in, const char *path) {
-  char tmp[1100];
-  snprintf(tmp, sizeof tmp, "%s.tmp", path);
-  FILE *f = fopen(tmp, "w");
-  if (!f) {
-    return LDPMP_ERROR(LDPMP_EIO, "cannot write %s: %s", tmp, strerror(errno));
-  }
-  fprintf(f, "# written by ldpmp %s from %s (defaults filled in)\n",
-          ldpmp_version(), in->filename);
-  write_group(in, f, in->schema, "", 0);
-  int bad = ferror(f);
-  if (fclose(f) != 0 || bad) {
-    remove(tmp);
-    return LDPMP_ERROR(LDPMP_EIO, "cannot write %s", tmp);
-  }
-  if (rename(tmp, path) != 0) {
-    remove(tmp);
-    return LDPMP_ERROR(LDPMP_EIO, "cannot rename %s to %s: %s", tmp, path,
-                       strerror(errno));
-  }
-  return LDPMP_SUCCESS;
-}
