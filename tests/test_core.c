@@ -1,6 +1,9 @@
 /* ldpmp tests: core (status, errors, vec3, rng, csv). */
+#define _POSIX_C_SOURCE 200809L
 #include <math.h>
+#include <signal.h>
 #include <stdio.h>
+#include <sys/resource.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
@@ -9,13 +12,66 @@
 #include "ldpmp/ldpmp.h"
 #include "tap.h"
 
+/* A write failure in the middle of a row (here: the file size limit, which
+ * fails a write the way a full disk does, after a short write) leaves the
+ * CSV at its last complete row, and the message names that row. */
+static void test_csv_write_failure(void) {
+  char path[] = "/tmp/ldpmp_test_csv_full_XXXXXX";
+  int fd = mkstemp(path);
+  close(fd);
+  const char *cols[] = {"step", "time", "force_N"};
+  ldpmp_csv *csv = NULL;
+  int rc = ldpmp_csv_open(path, cols, 3, &csv);
+  struct rlimit old, lim;
+  getrlimit(RLIMIT_FSIZE, &old);
+  lim = old;
+  lim.rlim_cur = 1000; /* bytes; rows are ~60 bytes */
+  void (*old_handler)(int) = signal(SIGXFSZ, SIG_IGN);
+  setrlimit(RLIMIT_FSIZE, &lim);
+  long step = 0;
+  while (rc == LDPMP_SUCCESS && step < 1000) {
+    step++;
+    double row[3] = {(double)step, 0.1 * (double)step, -1234.56789012345 * step};
+    rc = ldpmp_csv_row(csv, row);
+  }
+  setrlimit(RLIMIT_FSIZE, &old);
+  signal(SIGXFSZ, old_handler);
+  char msg[512];
+  snprintf(msg, sizeof msg, "%s", ldpmp_error_message());
+  size_t rows = csv ? ldpmp_csv_rows(csv) : 0;
+  ldpmp_csv_close(&csv);
+  FILE *f = fopen(path, "r");
+  char line[256];
+  long lines = 0, last_step = -1;
+  int torn = 0;
+  while (fgets(line, sizeof line, f)) {
+    size_t n = strlen(line);
+    torn |= n == 0 || line[n - 1] != '\n';
+    if (lines++ > 0) {
+      last_step = strtol(line, NULL, 10);
+    }
+  }
+  fclose(f);
+  remove(path);
+  char want[64];
+  snprintf(want, sizeof want, "last complete row, step = %ld", last_step);
+  tap_ok(rc == LDPMP_EIO && !torn && last_step == step - 1 &&
+             (size_t)(lines - 1) == rows,
+         "csv: a failed write leaves only complete rows (%ld rows, last step "
+         "%ld, failed at %ld)",
+         lines - 1, last_step, step);
+  tap_ok(strstr(msg, want) != NULL && strstr(msg, "File too large"),
+         "csv: the message names the cause and the last complete row (%s)",
+         msg);
+}
+
 static int raise_then_check(void) {
   LDPMP_CHECK(LDPMP_ERROR(LDPMP_ENUMERIC, "facet %d: NaN", 42));
   return LDPMP_SUCCESS;
 }
 
 int main(void) {
-  tap_plan(19);
+  tap_plan(21);
   /* errors */
   ldpmp_error_clear();
   tap_ok(ldpmp_error_status() == LDPMP_SUCCESS && !ldpmp_error_message()[0],
@@ -95,5 +151,6 @@ int main(void) {
   fclose(f);
   remove(path);
   tap_ok(strcmp(buf, "t,sig_N\n0.125,-35000000\n") == 0, "csv header and row");
+  test_csv_write_failure();
   return tap_done();
 }

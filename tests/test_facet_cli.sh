@@ -75,6 +75,25 @@ printf 'material = { %s };\nhistory = ( { duration = 1.0; steps = 10; sig_N = 90
 "$LDPMP" facet -o "$tmp/over.csv" "$tmp/over.cfg" >/dev/null 2>"$tmp/err"; rc=$?
 [ $rc -eq 1 ] && grep -q 'history.\[0\] step' "$tmp/err"; ok $? "stress beyond the strength: exit 1 naming the step ($(tail -c 200 "$tmp/err" | tr '\n' ' '))"
 
+
+# The CSV replaces the previous one only when complete: kill -9 in the middle
+# of a long run leaves the previous CSV byte for byte; the next run removes
+# the dead run's temporary; a failed run keeps its rows in CSV.partial.
+printf 'material = { %s };\nhistory = ( { duration = 1.0; steps = 50000000; eps_N = 1e-4; } );\n' "$good_material" > "$tmp/long.cfg"
+cp "$tmp/good.csv" "$tmp/keep.csv"
+"$LDPMP" facet -q -o "$tmp/keep.csv" "$tmp/long.cfg" & pid=$!
+k=0; while [ $k -lt 200 ] && ! ls "$tmp"/keep.csv.tmp.* >/dev/null 2>&1; do sleep 0.05; k=$((k+1)); done
+sleep 0.2; kill -9 $pid; wait $pid 2>/dev/null
+cmp -s "$tmp/good.csv" "$tmp/keep.csv" && ls "$tmp"/keep.csv.tmp.$pid >/dev/null 2>&1
+ok $? "ldpmp facet killed mid-run: the previous CSV is intact, the partial one in keep.csv.tmp.$pid"
+"$LDPMP" facet -o "$tmp/keep.csv" "$tmp/good.cfg" >/dev/null 2>"$tmp/err"; rc=$?
+[ $rc -eq 0 ] && ! ls "$tmp"/keep.csv.tmp.* >/dev/null 2>&1 && grep -q "removed .*keep.csv.tmp.$pid" "$tmp/err"
+ok $? "the next run removes the stale temporary of the killed run"
+cp "$tmp/good.csv" "$tmp/over.csv"
+"$LDPMP" facet -o "$tmp/over.csv" "$tmp/over.cfg" >/dev/null 2>"$tmp/err"; rc=$?
+[ $rc -eq 1 ] && cmp -s "$tmp/good.csv" "$tmp/over.csv" && [ "$(wc -l < "$tmp/over.csv.partial")" -gt 1 ] && ! ls "$tmp"/over.csv.tmp.* >/dev/null 2>&1
+ok $? "a failed run leaves the previous CSV and its rows in over.csv.partial"
+
 "$LDPMP" facet --help-input | grep -q 'material.fracture.f_s'; ok $? "--help-input lists material.fracture.f_s"
 "$LDPMP" facet --help | grep -q 'Usage: ldpmp facet'; ok $? "--help"
 

@@ -290,7 +290,9 @@ int ldpmp_cmd_facet(int argc, char **argv) {
     exit_code = ldpmp_cli_exit_code(rc);
     goto done;
   }
-  rc = ldpmp_csv_open(csv_path, columns, NCOL, &csv);
+  /* the CSV replaces csv_path only when complete: a killed or failed run
+   * leaves the previous one */
+  rc = ldpmp_csv_open_atomic(csv_path, columns, NCOL, 1, &csv);
   if (rc != LDPMP_SUCCESS) {
     ldpmp_cli_report_error();
     goto done;
@@ -369,6 +371,10 @@ int ldpmp_cmd_facet(int argc, char **argv) {
       WRITE_ROW();
     }
   }
+  if (ldpmp_csv_commit(&csv, NULL) != LDPMP_SUCCESS) {
+    ldpmp_cli_report_error();
+    goto done;
+  }
   ldpmp_log_info("ldpmp facet: %ld steps to t = %g s with the %s integrator; "
                  "wrote %s",
                  nsteps_total, t, kind == LDPMP_INTEGRATOR_CVODE ? "cvode" : "explicit",
@@ -397,6 +403,16 @@ int ldpmp_cmd_facet(int argc, char **argv) {
   }
   exit_code = LDPMP_EXIT_OK;
 done:
+  if (csv && ldpmp_csv_rows(csv) > 0) {
+    /* keep the rows up to the failure beside the previous result */
+    char partial[4200];
+    snprintf(partial, sizeof partial, "%s.partial", csv_path);
+    if (ldpmp_csv_commit(&csv, partial) == LDPMP_SUCCESS) {
+      ldpmp_log_error("ldpmp facet: %s left unchanged; the rows up to the "
+                      "failure are in %s",
+                      csv_path, partial);
+    }
+  }
   ldpmp_csv_close(&csv);
   ldpmp_facet_integrator_destroy(&w);
   free(seg);

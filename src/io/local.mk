@@ -4,7 +4,8 @@
 pkginclude_HEADERS += include/ldpmp/input.h include/ldpmp/csv.h \
 	include/ldpmp/vtk.h
 libldpmp_la_SOURCES += src/io/input.c src/io/input_text.c src/io/input_schema.c \
-	src/io/input_write.c src/io/input_impl.h src/io/csv.c src/io/vtk.c
+	src/io/input_write.c src/io/input_impl.h src/io/csv.c src/io/vtk.c \
+	src/io/atomic.c src/io/atomic.h
 check_PROGRAMS += tests/test_input tests/test_fuzz_replay
 tests_test_input_SOURCES = tests/test_input.c
 tests_test_input_LDADD = libldpmp.la $(LDPMP_DEPS_LIBS)
