@@ -248,7 +248,7 @@ static int cmp_d(const void *x, const void *y) {
 }
 
 int main(void) {
-  tap_plan(9 * 3 + 18 + 5);
+  tap_plan(9 * 3 + 18 + 5 + 4);
   ldpmp_log_set_level(LDPMP_LOG_QUIET);
   ldpmp_particles_options o;
   ldpmp_particles_options_defaults(&o);
@@ -576,6 +576,42 @@ int main(void) {
            "%.4f < 0.6",
            st.particle_count, st.particle_target, st.achieved_fraction);
     ldpmp_mesh_destroy(&m);
+  }
+  /* ---- size estimate before generation: the particle count against the
+   * closed form of the truncated Fuller number distribution (pdf ~
+   * d^-(q+1), q = 3 - n), and the counts against a generation */
+  {
+    ldpmp_specimen sb = {LDPMP_SPECIMEN_BOX, {0.021, 0.018, 0.024}, 0, 0};
+    ldpmp_particles_options e = o;
+    e.allow_shortfall = 1;
+    ldpmp_geometry_size est;
+    rc = ldpmp_geometry_estimate(&sb, &e, &est);
+    double q = 3.0 - e.fuller_exponent;
+    double mean_d3 = ((pow(e.d_max, 3 - q) - pow(e.d_min, 3 - q)) / (3 - q)) /
+                     ((pow(e.d_min, -q) - pow(e.d_max, -q)) / q);
+    double want = e.volume_fraction * 0.021 * 0.018 * 0.024 /
+                  (PI / 6.0 * mean_d3);
+    tap_close(est.particle_count, want, 1e-5, 0,
+              "estimate: particle count %.6g = f V / (pi/6 E[d^3]) = %.6g",
+              est.particle_count, want);
+    ldpmp_mesh *gen = NULL;
+    rc = ldpmp_geometry_generate(&sb, &e, &gen, &st);
+    tap_close(est.particle_count, (double)st.particle_target, 0.1, 0,
+              "estimate: %.4g particles against %zu drawn",
+              est.particle_count, st.particle_target);
+    tap_ok(rc == LDPMP_SUCCESS && est.facet_count > 0.7 * gen->facet_count &&
+               est.facet_count < 2.0 * gen->facet_count,
+           "estimate: %.4g facets against %zu generated (within -30 %%, "
+           "+100 %%)",
+           est.facet_count, gen ? gen->facet_count : 0);
+    ldpmp_mesh_destroy(&gen);
+    e.d_min = 1e-9;
+    rc = ldpmp_geometry_estimate(&sb, &e, &est);
+    tap_ok(rc == LDPMP_SUCCESS && est.particle_count > 1e15 &&
+               est.mesh_bytes > 1e18,
+           "estimate: d_min = 1e-9 m gives %.3g particles, %.3g bytes, "
+           "without allocating them",
+           est.particle_count, est.mesh_bytes);
   }
   return tap_done();
 }

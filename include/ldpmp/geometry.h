@@ -127,6 +127,29 @@ typedef struct {
   double time_tessellation;   /**< wall time of facets and cells (s) */
 } ldpmp_geometry_stats;
 
+/** Expected size of a mesostructure, before generating it (counts as
+ *  double: absurd inputs give counts past size_t). */
+typedef struct {
+  double particle_count;     /**< particles drawn from the distribution */
+  double surface_node_count; /**< surface nodes */
+  double node_count;         /**< particles + surface nodes */
+  double tet_count;          /**< tetrahedra */
+  double facet_count;        /**< 12 per tetrahedron */
+  double mesh_bytes;         /**< memory of the generation (bytes) */
+} ldpmp_geometry_size;
+
+/**
+ * Estimate the counts of ldpmp_geometry_generate() from the size
+ * distribution, the volume fraction and the specimen, in O(1) time and
+ * memory (so a d_min of 1e-9 m is refused at once, not after gigabytes).
+ * The particle count is the mean of the sampling; the node, tetrahedron
+ * and facet counts are within tens of percent (measured ratios, see
+ * src/geometry/estimate.c). @return LDPMP_SUCCESS or LDPMP_EINVAL.
+ */
+int ldpmp_geometry_estimate(const ldpmp_specimen *spec,
+                            const ldpmp_particles_options *opt,
+                            ldpmp_geometry_size *est);
+
 /* ------------------------------------------------------------ specimens */
 
 /** Exact volume of the specimen (m^3). */

@@ -13,6 +13,7 @@
 #include "cli/commands.h"
 #include "cli/input_geometry.h"
 #include "cli/input_run.h"
+#include "cli/resources.h"
 #include "cli/plot.h"
 #include "ldpmp/csv.h"
 #include "ldpmp/geometry.h"
@@ -329,14 +330,14 @@ int ldpmp_cmd_mesh(int argc, char **argv) {
                                                      : "output.dir"),
            name);
   int plot = !no_plot && ldpmp_input_bool(in, "output.plot");
-  ldpmp_input_destroy(&in);
 
   ldpmp_log_info("ldpmp mesh: generating %s (seed %llu)", file,
                  (unsigned long long)popt.seed);
-  rc = ldpmp_geometry_generate(&spec, &popt, &mesh, &st);
+  rc = ldpmp_cli_generate(in, &spec, &popt, LDPMP_CLI_MESH_ONLY, &mesh, &st);
+  ldpmp_input_destroy(&in); /* the messages above needed its lines */
   if (rc != LDPMP_SUCCESS) {
     ldpmp_cli_report_error();
-    return LDPMP_EXIT_FAILED;
+    return ldpmp_cli_exit_code(rc);
   }
   rc = mkdir_p(dir);
   if (rc == LDPMP_SUCCESS) {

@@ -18,6 +18,7 @@
 #include "cli/input_material.h"
 #include "cli/input_run.h"
 #include "cli/plot.h"
+#include "cli/resources.h"
 #include "cli/run_output.h"
 #include "ldpmp/csv.h"
 #include "ldpmp/driver.h"
@@ -372,7 +373,7 @@ int ldpmp_cmd_run(int argc, char **argv) {
 
   /* ---- mesostructure, lattice, boundary conditions */
   ldpmp_geometry_stats gst;
-  rc = ldpmp_geometry_generate(&spec, &popt, &mesh, &gst);
+  rc = ldpmp_cli_generate(in, &spec, &popt, LDPMP_CLI_LATTICE, &mesh, &gst);
   if (rc) {
     goto fail;
   }

@@ -6,6 +6,7 @@
 #include "ldpmp/core.h"
 #include "ldpmp/input.h"
 #include "cli/commands.h"
+#include "cli/resources.h"
 
 /* Subcommands are linked in from src/cli/cmd_<name>.c. Weak references let
  * a build without one of them say so instead of failing to link. */
@@ -37,6 +38,9 @@ static void usage(FILE *f) {
           "  -q, --quiet    errors only\n"
           "  -v, --verbose  more detail (debug)\n"
           "  --markdown     with <command> --help-input: print markdown tables\n"
+          "  --max-memory SIZE  refuse a mesh or run estimated to need more\n"
+          "                 memory (bytes, or with K, M, G, T; 'none': no\n"
+          "                 limit; default: the available memory)\n"
           "\n"
           "Each command takes a libconfig input file; `ldpmp <command>\n"
           "--help-input` lists every key with type, unit, default and range.\n"
@@ -80,6 +84,17 @@ int main(int argc, char **argv) {
     if (strcmp(a, "-V") == 0 || strcmp(a, "--version") == 0) {
       printf("ldpmp %s\n", PACKAGE_VERSION);
       return LDPMP_EXIT_OK;
+    }
+    if (strcmp(a, "--max-memory") == 0 ||
+        strncmp(a, "--max-memory=", 13) == 0) {
+      const char *v = a[12] == '=' ? a + 13 : (i + 1 < argc ? argv[++i] : "");
+      if (ldpmp_cli_set_max_memory(v) != 0) {
+        fprintf(stderr, "ldpmp: --max-memory: expected a size such as 8G, "
+                        "512M or 'none', got '%s'\n",
+                v);
+        return LDPMP_EXIT_USAGE;
+      }
+      continue;
     }
     if (strcmp(a, "--markdown") == 0) {
       ldpmp_input_set_schema_markdown(1);
