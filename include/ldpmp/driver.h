@@ -194,7 +194,17 @@ typedef struct {
                               those */
   long checkpoint_every; /**< checkpoint every N steps (and when stopping
                               or failing); <= 0: only then */
-  const char *checkpoint_path; /**< NULL: no checkpoints (copied) */
+  const char *checkpoint_path; /**< NULL: no checkpoints (copied); stale
+                                    temporaries (NAME.tmp.<pid> of processes
+                                    that no longer run) in its folder are
+                                    removed at create */
+  /** What defines the run's state besides the mesostructure and the
+   *  loading, as "key = value;" lines (copied; NULL: none). Stored in every
+   *  checkpoint; a restart whose lines differ is refused, naming the first
+   *  differing key with both values. ldpmp run records the input's
+   *  specimen, particles, material, boundary, solver (not threads) and
+   *  loading channels, not the output settings. */
+  const char *identity;
 } ldpmp_driver_options;
 
 void ldpmp_driver_options_defaults(ldpmp_driver_options *o);
@@ -233,8 +243,12 @@ int ldpmp_driver_step(ldpmp_driver *d, ldpmp_step_info *info);
 /**
  * Advance with callbacks and checkpoints until the history ends, or step
  * @p stop_after (< 0: none; a frame and a checkpoint are written there), or
- * the stop callback asks. On a failure the last converged state is handed
- * to the frame callback and checkpointed, and the error is returned.
+ * the stop callback asks. When a step fails (numerics) the last converged
+ * state is handed to the frame callback and checkpointed, and the error is
+ * returned; when writing output fails (a row, a frame, a checkpoint: a
+ * full disk) nothing more is written, so the files on disk stay those of
+ * the steps before (ldpmp_driver_checkpoint_step tells the last
+ * checkpoint).
  */
 int ldpmp_driver_run(ldpmp_driver *d, long stop_after);
 /** As ldpmp_driver_run, up to the first step ending at or after @p time. */
@@ -259,8 +273,14 @@ size_t ldpmp_driver_extra_columns(const ldpmp_driver *d,
 /** Checkpoint: the complete driver, solver, lattice and scheme state, so a
  *  restarted run continues bit for bit (same input, same build). */
 int ldpmp_driver_checkpoint_write(const ldpmp_driver *d, const char *path);
+/** Step of the last checkpoint this driver wrote or restored (-1: none). */
+long ldpmp_driver_checkpoint_step(const ldpmp_driver *d);
 /** Restore a checkpoint; the next run continues after its step (no frame
- *  for step 0 is emitted). */
+ *  for step 0 is emitted). Refused (LDPMP_EINPUT, nothing changed) when
+ *  the file is not a checkpoint of this format, is truncated, fails its
+ *  checksum, or was written for another input, mesostructure, loading up
+ *  to its step, or build; the message names which. Layout:
+ *  src/driver/checkpoint.c. */
 int ldpmp_driver_restart(ldpmp_driver *d, const char *path);
 
 #ifdef __cplusplus

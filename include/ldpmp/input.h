@@ -124,6 +124,15 @@ void ldpmp_input_set_schema_markdown(int markdown);
  *  libconfig syntax; for round trips and for recording a run's settings. */
 int ldpmp_input_write(const ldpmp_input *in, const char *path);
 
+/** Write the values (defaults filled in) as one line per key,
+ *  "key.path = value;", for the top-level keys named in @p include
+ *  (NULL-terminated) except the paths in @p exclude, where list elements
+ *  are written "[]" ("loading.channels.[].values"). Used to record what
+ *  defines a run's state in its checkpoint. */
+int ldpmp_input_write_flat(const ldpmp_input *in, FILE *f,
+                           const char *const *include,
+                           const char *const *exclude);
+
 #ifdef __cplusplus
 }
 #endif

@@ -2,6 +2,7 @@
  * (.pvd), load-displacement PNG, restart checkpoints. */
 #define _POSIX_C_SOURCE 200809L
 #define _GNU_SOURCE
+#include <dirent.h>
 #include <errno.h>
 #include <getopt.h>
 #include <math.h>
@@ -11,6 +12,7 @@
 #include <string.h>
 #include <sys/stat.h>
 #include <sys/types.h>
+#include <unistd.h>
 
 #include "cli/commands.h"
 #include "cli/input_environment.h"
@@ -180,6 +182,74 @@ static void check_reaction(reaction_check *r, const ldpmp_cli_run_meta *meta,
   }
 }
 
+static int cmp_long(const void *a, const void *b) {
+  long x = *(const long *)a, y = *(const long *)b;
+  return (x > y) - (x < y);
+}
+
+/* restart: list in the .pvd series every frame on disk up to step @p s0
+ * (times[k]: the time of step k from run.csv; step 0 at t = 0) and remove
+ * the frames of later steps */
+static int relist_frames(ldpmp_cli_frames *w, long s0, const double *times) {
+  DIR *dir = opendir(w->dir);
+  if (!dir) {
+    return LDPMP_ERROR(LDPMP_EIO, "cannot read folder %s: %s", w->dir,
+                       strerror(errno));
+  }
+  size_t n = 0, cap = 64;
+  long *steps = malloc(cap * sizeof *steps);
+  struct dirent *e;
+  while (steps && (e = readdir(dir)) != NULL) {
+    const char *nm = e->d_name;
+    if (strlen(nm) != strlen("nodes_000000.vtu") ||
+        strncmp(nm, "nodes_", 6) != 0 || strcmp(nm + 12, ".vtu") != 0 ||
+        strspn(nm + 6, "0123456789") != 6) {
+      continue;
+    }
+    long k = strtol(nm + 6, NULL, 10);
+    if (n == cap) {
+      long *grown = realloc(steps, 2 * cap * sizeof *steps);
+      if (!grown) {
+        free(steps);
+        steps = NULL;
+        break;
+      }
+      steps = grown;
+      cap *= 2;
+    }
+    steps[n++] = k;
+  }
+  closedir(dir);
+  if (!steps) {
+    return LDPMP_ERROR(LDPMP_ENOMEM, "out of memory");
+  }
+  qsort(steps, n, sizeof *steps, cmp_long);
+  int rc = LDPMP_SUCCESS;
+  for (size_t i = 0; i < n && rc == LDPMP_SUCCESS; i++) {
+    long k = steps[i];
+    char nodes[64], facets[64], path[1300];
+    snprintf(nodes, sizeof nodes, "nodes_%06ld.vtu", k);
+    snprintf(facets, sizeof facets, "facets_%06ld.vtu", k);
+    snprintf(path, sizeof path, "%s/%s", w->dir, facets);
+    if (k > s0) {
+      remove(path);
+      snprintf(path, sizeof path, "%s/%s", w->dir, nodes);
+      remove(path);
+      ldpmp_log_info("removed the frame of step %ld, after the checkpoint", k);
+      continue;
+    }
+    if (access(path, F_OK) != 0) {
+      continue; /* half a frame: not listed */
+    }
+    double t = k == 0 ? 0.0 : times[k];
+    if ((rc = ldpmp_pvd_add(w->pvd_nodes, t, 0, nodes)) == 0) {
+      rc = ldpmp_pvd_add(w->pvd_facets, t, 0, facets);
+    }
+  }
+  free(steps);
+  return rc;
+}
+
 /* the CLI's observers of the driver: CSV rows, VTK frames, progress, SIGINT */
 typedef struct {
   ldpmp_cli_frames *vw;
@@ -327,6 +397,7 @@ int ldpmp_cmd_run(int argc, char **argv) {
   ldpmp_solver *solver = NULL;
   ldpmp_driver *driver = NULL;
   double *times = NULL;
+  char *identity = NULL;
   ldpmp_csv *csv = NULL;
   ldpmp_cli_frames vw;
   memset(&vw, 0, sizeof vw);
@@ -482,9 +553,27 @@ int ldpmp_cmd_run(int argc, char **argv) {
   char csv_path[1300], ck_path[1300];
   snprintf(csv_path, sizeof csv_path, "%s/run.csv", dir);
   snprintf(ck_path, sizeof ck_path, "%s/checkpoint.bin", dir);
+  /* what defines the state, recorded in every checkpoint: the output
+   * settings and the loading after the restart point may change */
+  {
+    static const char *const id_include[] = {"specimen", "particles",
+                                             "material", "boundary",
+                                             "solver",   "loading", NULL};
+    static const char *const id_exclude[] = {
+        "solver.threads", "loading.segments", "loading.channels.[].values",
+        NULL};
+    size_t idlen = 0;
+    FILE *idf = open_memstream(&identity, &idlen);
+    if (!idf || ldpmp_input_write_flat(in, idf, id_include, id_exclude) ||
+        fclose(idf) != 0) {
+      rc = LDPMP_ERROR(LDPMP_ENOMEM, "out of memory");
+      goto fail;
+    }
+  }
   ldpmp_driver_options dopt;
   ldpmp_driver_options_defaults(&dopt);
   dopt.solver = solver;
+  dopt.identity = identity;
   dopt.output_every = cfg.vtk_every;
   dopt.checkpoint_every = cfg.checkpoint_every;
   dopt.checkpoint_path = ck_path;
@@ -524,19 +613,11 @@ int ldpmp_cmd_run(int argc, char **argv) {
         (rc = ldpmp_csv_append(csv_path, ncol, &csv)) != 0) {
       goto fail;
     }
-    /* the frames written before the checkpoint, back into the series */
-    for (long k = 0; k <= s0; k++) {
-      if (ldpmp_driver_is_output_step(driver, k)) {
-        char name[64];
-        snprintf(name, sizeof name, "nodes_%06ld.vtu", k);
-        if ((rc = ldpmp_pvd_add(vw.pvd_nodes, times[k], 0, name)) != 0) {
-          goto fail;
-        }
-        snprintf(name, sizeof name, "facets_%06ld.vtu", k);
-        if ((rc = ldpmp_pvd_add(vw.pvd_facets, times[k], 0, name)) != 0) {
-          goto fail;
-        }
-      }
+    /* the frames on disk up to the checkpoint, back into the series
+     * (whatever output.vtk_every was, and the frame of an interrupted
+     * step); frames after it are of steps that will be run again */
+    if ((rc = relist_frames(&vw, s0, times)) != 0) {
+      goto fail;
     }
   } else {
     if ((rc = ldpmp_csv_open(csv_path, cols, ncol, &csv)) != 0) {
@@ -581,9 +662,19 @@ int ldpmp_cmd_run(int argc, char **argv) {
     snprintf(msg, sizeof msg, "%s%s", ldpmp_error_message(),
              run_rc == LDPMP_EINTERRUPTED ? ", continue with --restart" : "");
     int st = ldpmp_error_status();
+    /* say what is on disk, not what should be */
+    char ck[96];
+    long ck_step = ldpmp_driver_checkpoint_step(driver);
+    if (ck_step >= 0) {
+      snprintf(ck, sizeof ck, "checkpoint.bin at step %ld", ck_step);
+    } else {
+      snprintf(ck, sizeof ck, "no checkpoint");
+    }
     ldpmp_error_raise(st ? st : run_rc, __FILE__, __LINE__,
-                      "%s (last converged step %ld written to %s)", msg,
-                      ldpmp_driver_current_step(driver), dir);
+                      "%s (last converged step %ld; on disk in %s: run.csv "
+                      "complete to step %zu, %s)",
+                      msg, ldpmp_driver_current_step(driver), dir,
+                      csv ? ldpmp_csv_rows(csv) : (size_t)0, ck);
     rc = run_rc;
     goto fail;
   }
@@ -619,6 +710,7 @@ cleanup:
   ldpmp_csv_close(&csv);
   ldpmp_cli_frames_free(&vw);
   free(times);
+  free(identity);
   ldpmp_driver_destroy(&driver);
   ldpmp_solver_destroy(&solver);
   ldpmp_lattice_destroy(&lat);

@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "driver/driver_impl.h"
+#include "io/atomic.h"
 
 void ldpmp_driver_options_defaults(ldpmp_driver_options *o) {
   memset(o, 0, sizeof *o);
@@ -27,10 +28,20 @@ int ldpmp_driver_create(const ldpmp_driver_options *opt, ldpmp_driver **out) {
   d->solver = opt->solver;
   d->output_every = opt->output_every;
   d->checkpoint_every = opt->checkpoint_every;
+  d->checkpoint_step = -1;
   int rc = LDPMP_SUCCESS;
   if (opt->checkpoint_path) {
     d->checkpoint_path = strdup(opt->checkpoint_path);
     if (!d->checkpoint_path) {
+      rc = LDPMP_ERROR(LDPMP_ENOMEM, "driver: out of memory");
+      goto fail;
+    }
+    /* temporaries of killed runs (checkpoint, frames) */
+    ldpmp_atomic_remove_stale_dir(d->checkpoint_path);
+  }
+  if (opt->identity) {
+    d->identity = strdup(opt->identity);
+    if (!d->identity) {
       rc = LDPMP_ERROR(LDPMP_ENOMEM, "driver: out of memory");
       goto fail;
     }
@@ -81,6 +92,7 @@ void ldpmp_driver_destroy(ldpmp_driver **pd) {
     d->scheme.ops->destroy(d->scheme.content);
   }
   free(d->checkpoint_path);
+  free(d->identity);
   free(d->extra_name);
   free(d->extra_value);
   free(d);
@@ -233,19 +245,21 @@ static int run(ldpmp_driver *d, long stop_after, double t_stop) {
                             .extra_name = d->extra_name,
                             .extra_value = d->extra_value};
     if (d->cb.row && (rc = d->cb.row(d->cb.user, d, &row)) != 0) {
-      goto fail;
+      return rc; /* output failed: write nothing more */
     }
     int interrupted = d->cb.stop && d->cb.stop(d->cb.user);
     int stop = interrupted || (stop_after >= 0 && info.step >= stop_after);
     if ((is_output_step(d, info.step) || stop) && d->cb.frame &&
         (rc = d->cb.frame(d->cb.user, d, info.step, info.time)) != 0) {
-      goto fail;
+      return rc;
     }
     if (d->checkpoint_path &&
         ((d->checkpoint_every > 0 && info.step % d->checkpoint_every == 0) ||
-         stop) &&
-        (rc = ldpmp_driver_checkpoint_write(d, d->checkpoint_path)) != 0) {
-      goto fail;
+         stop)) {
+      if ((rc = ldpmp_driver_checkpoint_write(d, d->checkpoint_path)) != 0) {
+        return rc;
+      }
+      d->checkpoint_step = info.step;
     }
     if (d->cb.progress) {
       d->cb.progress(d->cb.user, d, &info);
@@ -262,18 +276,35 @@ static int run(ldpmp_driver *d, long stop_after, double t_stop) {
   }
   return LDPMP_SUCCESS;
 fail:;
-  /* keep the last converged state on disk, and the error that stopped us */
+  /* a step failed: keep the last converged state on disk, and the error
+   * that stopped us (or the one that kept it from disk) */
   char msg[2048];
   snprintf(msg, sizeof msg, "%s", ldpmp_error_message());
   int st = ldpmp_error_status();
-  if (d->cb.frame) {
-    d->cb.frame(d->cb.user, d, d->step, ldpmp_driver_time(d));
+  if (d->cb.frame &&
+      d->cb.frame(d->cb.user, d, d->step, ldpmp_driver_time(d)) != 0) {
+    char why[1024];
+    snprintf(why, sizeof why, "%s", ldpmp_error_message());
+    ldpmp_error_raise(st ? st : rc, __FILE__, __LINE__,
+                      "%s; the last converged state could not be written: %s",
+                      msg, why);
+    return rc;
   }
   if (d->checkpoint_path) {
-    ldpmp_driver_checkpoint_write(d, d->checkpoint_path);
+    if (ldpmp_driver_checkpoint_write(d, d->checkpoint_path) != 0) {
+      char why[1024];
+      snprintf(why, sizeof why, "%s", ldpmp_error_message());
+      ldpmp_error_raise(st ? st : rc, __FILE__, __LINE__, "%s; %s", msg, why);
+      return rc;
+    }
+    d->checkpoint_step = d->step;
   }
   ldpmp_error_raise(st ? st : rc, __FILE__, __LINE__, "%s", msg);
   return rc;
+}
+
+long ldpmp_driver_checkpoint_step(const ldpmp_driver *d) {
+  return d->checkpoint_step;
 }
 
 int ldpmp_driver_run(ldpmp_driver *d, long stop_after) {

@@ -9,6 +9,8 @@ struct ldpmp_driver {
   ldpmp_scheme scheme;
   long output_every, checkpoint_every;
   char *checkpoint_path;
+  char *identity;       /* caller's record of what defines the state */
+  long checkpoint_step; /* step of the last checkpoint written, -1: none */
   ldpmp_driver_callbacks cb;
   long step;      /* last completed global step */
   int started;    /* run() has emitted (or skipped) the step-0 frame */

@@ -12,3 +12,5 @@ check_PROGRAMS += tests/test_indirect
 tests_test_indirect_SOURCES = tests/test_indirect.c tests/bar_util.h
 tests_test_indirect_LDADD = libldpmp.la $(LDPMP_DEPS_LIBS)
 TESTS += tests/test_indirect
+TESTS += tests/test_checkpoint.sh
+EXTRA_DIST += tests/test_checkpoint.sh

@@ -75,3 +75,46 @@ int ldpmp_atomic_remove_stale(const char *path, size_t *removed) {
   closedir(d);
   return LDPMP_SUCCESS;
 }
+
+int ldpmp_atomic_remove_stale_dir(const char *path) {
+  char dir[4096];
+  const char *slash = strrchr(path, '/');
+  if (!slash) {
+    strcpy(dir, ".");
+  } else {
+    size_t len = (size_t)(slash - path);
+    if (len >= sizeof dir) {
+      return LDPMP_ERROR(LDPMP_EINVAL, "path too long: %s", path);
+    }
+    memcpy(dir, path, len);
+    dir[len] = '\0';
+    if (len == 0) {
+      strcpy(dir, "/");
+    }
+  }
+  DIR *d = opendir(dir);
+  if (!d) {
+    return LDPMP_SUCCESS; /* not created yet: nothing stale */
+  }
+  struct dirent *e;
+  while ((e = readdir(d)) != NULL) {
+    const char *tmp = strstr(e->d_name, ".tmp.");
+    if (!tmp || tmp == e->d_name) {
+      continue;
+    }
+    char base[4096];
+    snprintf(base, sizeof base, "%s/%.*s", dir, (int)(tmp - e->d_name),
+             e->d_name);
+    /* the same test as for one file: digits after .tmp., a dead process */
+    const char *digits = tmp + 5;
+    char *end = NULL;
+    long pid = strtol(digits, &end, 10);
+    if (end == digits || *end != '\0' || strstr(digits, ".tmp.")) {
+      continue;
+    }
+    (void)pid;
+    ldpmp_atomic_remove_stale(base, NULL);
+  }
+  closedir(d);
+  return LDPMP_SUCCESS;
+}

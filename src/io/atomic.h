@@ -18,4 +18,8 @@ int ldpmp_atomic_temp_name(const char *path, char *out, size_t size);
  *  than an unreadable folder are ignored (a stale file is only clutter). */
 int ldpmp_atomic_remove_stale(const char *path, size_t *removed);
 
+/** The same for every file in the folder of @p path (a run's output
+ *  folder: its checkpoint, frames and series). */
+int ldpmp_atomic_remove_stale_dir(const char *path);
+
 #endif /* LDPMP_IO_ATOMIC_H */

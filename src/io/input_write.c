@@ -153,3 +153,111 @@ int ldpmp_input_write(const ldpmp_input *in, const char *path) {
   }
   return LDPMP_SUCCESS;
 }
+
+/* ------------------------------------------------------------ flat form */
+
+/* path with list indices written "[]" (for matching exclusions) */
+static void generic_path(char *out, size_t size, const char *path) {
+  size_t o = 0;
+  for (const char *p = path; *p && o + 3 < size; p++) {
+    out[o++] = *p;
+    if (*p == '[') {
+      while (p[1] && p[1] != ']') {
+        p++;
+      }
+    }
+  }
+  out[o] = '\0';
+}
+
+static int path_listed(const char *path, const char *const *list) {
+  char g[640];
+  generic_path(g, sizeof g, path);
+  for (; list && *list; list++) {
+    size_t n = strlen(*list);
+    if (strncmp(g, *list, n) == 0 && (g[n] == '\0' || g[n] == '.')) {
+      return 1;
+    }
+  }
+  return 0;
+}
+
+static void write_flat(const ldpmp_input *in, FILE *f, const ldpmp_key *table,
+                       const char *prefix, const char *const *include,
+                       const char *const *exclude) {
+  for (const ldpmp_key *k = table; k && k->name; k++) {
+    char path[512];
+    ldpmp_input_join_path(path, sizeof path, prefix, k->name);
+    if (path_listed(path, exclude)) {
+      continue;
+    }
+    if (!prefix[0] && !path_listed(path, include)) {
+      continue;
+    }
+    switch (k->type) {
+    case LDPMP_KEY_GROUP:
+      write_flat(in, f, k->children, path, include, exclude);
+      break;
+    case LDPMP_KEY_LIST: {
+      size_t n = ldpmp_input_count(in, path);
+      for (size_t i = 0; i < n; i++) {
+        char epath[640];
+        snprintf(epath, sizeof epath, "%s.[%zu]", path, i);
+        write_flat(in, f, k->children, epath, include, exclude);
+      }
+      break;
+    }
+    case LDPMP_KEY_REAL_ARRAY: {
+      size_t n = ldpmp_input_count(in, path);
+      fprintf(f, "%s = [", path);
+      for (size_t i = 0; i < n; i++) {
+        char epath[640];
+        snprintf(epath, sizeof epath, "%s.[%zu]", path, i);
+        fputs(i ? ", " : " ", f);
+        write_real(f, ldpmp_input_real(in, epath));
+      }
+      fputs(" ];\n", f);
+      break;
+    }
+    case LDPMP_KEY_REAL:
+      if (ldpmp_input_has(in, path) || k->def) {
+        fprintf(f, "%s = ", path);
+        write_real(f, ldpmp_input_real(in, path));
+        fputs(";\n", f);
+      }
+      break;
+    case LDPMP_KEY_INT:
+      if (ldpmp_input_has(in, path) || k->def) {
+        fprintf(f, "%s = %ld;\n", path, ldpmp_input_int(in, path));
+      }
+      break;
+    case LDPMP_KEY_BOOL:
+      if (ldpmp_input_has(in, path) || k->def) {
+        fprintf(f, "%s = %s;\n", path,
+                ldpmp_input_bool(in, path) ? "true" : "false");
+      }
+      break;
+    case LDPMP_KEY_STRING:
+    case LDPMP_KEY_ENUM: {
+      const char *v = ldpmp_input_string(in, path);
+      if (v) {
+        fprintf(f, "%s = ", path);
+        write_string(f, v);
+        fputs(";\n", f);
+      }
+      break;
+    }
+    default:
+      break;
+    }
+  }
+}
+
+int ldpmp_input_write_flat(const ldpmp_input *in, FILE *f,
+                           const char *const *include,
+                           const char *const *exclude) {
+  write_flat(in, f, ldpmp_input_schema(in), "", include, exclude);
+  return ferror(f) ? LDPMP_ERROR(LDPMP_EIO, "input: cannot write the flat "
+                                            "form")
+                   : LDPMP_SUCCESS;
+}
