@@ -121,7 +121,9 @@ mnt="$w/full"; mkdir -p "$mnt"
 if mount -t tmpfs -o size=1m tmpfs "$mnt" 2>/dev/null; then
   cfg f "$w/probe" 3.0e9 5 0 0 4 > "$w/probe.cfg"
   "$LDPMP" -q run --stop-after 1 "$w/probe.cfg" 2>/dev/null
-  frame=$(cd "$w/probe/f" && du -ck nodes_000000.vtu facets_000000.vtu nodes.pvd facets.pvd | tail -n 1 | cut -f1)
+  # everything a run writes before its first row (not step 1's frame or
+  # the checkpoint of the stop)
+  frame=$(cd "$w/probe/f" && du -ck $(ls | grep -v -e '_000001\.vtu$' -e '^checkpoint\.bin$') | tail -n 1 | cut -f1)
   umount "$mnt"
   mount -t tmpfs -o size=$(( frame + 28 ))k tmpfs "$mnt"
   cfg f "$mnt" 3.0e9 5 0 0 400 > "$w/f.cfg"

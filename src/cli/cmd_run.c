@@ -556,9 +556,9 @@ int ldpmp_cmd_run(int argc, char **argv) {
   /* what defines the state, recorded in every checkpoint: the output
    * settings and the loading after the restart point may change */
   {
-    static const char *const id_include[] = {"specimen", "particles",
-                                             "material", "boundary",
-                                             "solver",   "loading", NULL};
+    static const char *const id_include[] = {
+        "specimen", "particles", "material", "environment", "boundary",
+        "solver",   "loading",   NULL};
     static const char *const id_exclude[] = {
         "solver.threads", "loading.segments", "loading.channels.[].values",
         NULL};
