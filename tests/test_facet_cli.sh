@@ -52,6 +52,9 @@ bad "$good_material" 'history = ( { duration = 1.0; eps_M = 1e-3; sig_M = 1e6; }
 bad "$good_material" 'history = ( { duration = -1.0; eps_M = 1e-3; } );' \
     'history.\[0\].duration' 'negative duration'
 bad "$good_material" 'history = ( );' 'history' 'empty history'
+bad "$good_material snapback = \"never\";" "$good_history" 'material.snapback' 'unknown snap-back policy'
+# default facet length 1 mm > 0.9 l_ch = 0.111 mm: refused before any output
+bad "$good_material snapback = \"refuse\";" "$good_history" 'material.snapback' 'refuse a facet longer than 0.9 l_ch'
 
 # command-line overrides are checked too
 printf 'material = { %s };\n%s\n' "$good_material" "$good_history" > "$tmp/good.cfg"
@@ -69,6 +72,15 @@ printf 'material = { %s };\n%s\n' "$good_material" "$good_history" > "$tmp/good.
 ok $? "good input: exit 0, CSV header t,eps_V,eps_N,eps_M,eps_L,sig_N,sig_M,sig_L,... and 11 rows"
 "$LDPMP" facet "$tmp/good.cfg" -o "$tmp/good2.csv" 2>"$tmp/err" >/dev/null; rc=$?
 [ $rc -eq 0 ] && grep -q "RHS evals" "$tmp/err" && grep -q "failures" "$tmp/err"; ok $? "prints integrator statistics"
+
+# the default policy (warn) regularises and says so; off warns that it does not
+printf 'material = { %s };\n%s\n' "$good_material" "$good_history" > "$tmp/long.cfg"
+"$LDPMP" facet -o "$tmp/long.csv" "$tmp/long.cfg" >/dev/null 2>"$tmp/err"; rc=$?
+[ $rc -eq 0 ] && grep -q 'snap-back: 1 of 1 facets.*strength is reduced to 0.333' "$tmp/err"
+ok $? "1 mm facet, snapback = warn: exit 0, strength factor sqrt(0.9 l_ch/l) = 0.333 reported"
+printf 'material = { %s snapback = "off"; };\n%s\n' "$good_material" "$good_history" > "$tmp/off.cfg"
+"$LDPMP" facet -o "$tmp/off.csv" "$tmp/off.cfg" >/dev/null 2>"$tmp/err"; rc=$?
+[ $rc -eq 0 ] && grep -q 'snap-back: .*"off", snap back' "$tmp/err"; ok $? "snapback = off: exit 0 with a warning"
 
 # a stress target above the strength: run failure (exit 1) with context
 printf 'material = { %s };\nhistory = ( { duration = 1.0; steps = 10; sig_N = 90e6; } );\n' "$good_material" > "$tmp/over.cfg"

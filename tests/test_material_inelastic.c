@@ -146,12 +146,17 @@ static void test_fracture(void) {
             m.E / (1 + m.nu) * fmin(m.G_ft / (m.f_t * m.f_t), m.G_fs / (m.f_s * m.f_s)),
             1e-14, 0, "snap-back length E_D min(G_ft/f_t^2, G_fs/f_s^2) = %.4g m",
             ldpmp_material_snapback_length(&m));
+  /* ... with the unregularised law (the rule: test_material_snapback.c) */
+  m.snapback = LDPMP_SNAPBACK_OFF;
+  ldpmp_material_finalize(&m, NULL);
   ramp(&m, 1.6 * ldpmp_material_snapback_length(&m), dirN0, NULL,
        25 * m.w_ft / (1.6 * ldpmp_material_snapback_length(&m)), 60000, 1, &r, 0);
   tap_ok(r.dissipated * 1.6 * ldpmp_material_snapback_length(&m) > 1.02 * m.G_ft,
-         "facet of 1.6x the snap-back length dissipates more than G_ft "
-         "(%.4g J/m^2): documented limitation",
+         "unregularised: a facet of 1.6x the snap-back length dissipates more "
+         "than G_ft (%.4g J/m^2)",
          r.dissipated * 1.6 * ldpmp_material_snapback_length(&m));
+  m.snapback = LDPMP_SNAPBACK_REGULARISE;
+  ldpmp_material_finalize(&m, NULL);
   /* pure shear */
   ramp(&m, l, dirM, NULL, 25 * m.w_fs / l, 60000, 2, &r, 0);
   tap_close(r.peak, m.f_s, 1e-3, 0, "pure shear: peak sigma_M = f_s");

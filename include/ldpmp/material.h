@@ -46,6 +46,26 @@ typedef enum {
   LDPMP_FRICTION_LINEAR = 1       /**< Eq. 37 */
 } ldpmp_friction_law;
 
+/** What the fracture/friction boundaries do on a facet longer than its
+ *  characteristic length (docs/formulation.md, "Snap-back"). */
+typedef enum {
+  LDPMP_SNAPBACK_REGULARISE = 0, /**< default: the strength of such a facet
+                                      is scaled by sqrt(s l_c / l) and w_f by
+                                      its inverse (l_c = K w_f / B of the
+                                      current state, s =
+                                      LDPMP_SNAPBACK_MARGIN), so that it
+                                      dissipates the fracture energy of the
+                                      law, B w_f per unit area */
+  LDPMP_SNAPBACK_OFF = 1         /**< the unregularised law (for studies):
+                                      long facets snap back and dissipate
+                                      more than B w_f per unit area */
+} ldpmp_snapback;
+
+/** The regularised facet sits at this fraction of its (scaled)
+ *  characteristic length: its softening slope at the peak is
+ *  -K s / (1 - s) = -9 K, finite. Facets shorter than s l_c are unchanged. */
+#define LDPMP_SNAPBACK_MARGIN 0.9
+
 /** One Maxwell unit of the generalized Leonov chain. */
 typedef struct {
   double E_mu;     /**< deviatoric modulus of the unit, Pa (> 0) */
@@ -81,6 +101,7 @@ typedef struct {
   double mu0;     /**< friction coefficient, 1 */
   double n_t;     /**< exponent of Eq. 27, 1 */
   ldpmp_friction_law friction; /**< default exponential (Eq. 36) */
+  ldpmp_snapback snapback;      /**< default LDPMP_SNAPBACK_REGULARISE */
 
   /* compaction (Eq. 34) */
   int compaction; /**< nonzero: compaction boundary active */
@@ -133,6 +154,35 @@ double ldpmp_material_compaction_boundary(const ldpmp_material *m,
  *  eps_V = 0, pure shear); longer facets dissipate more than G_f per unit
  *  area (docs/formulation.md). INFINITY without fracture. */
 double ldpmp_material_snapback_length(const ldpmp_material *m);
+
+/** Strength factor rho = min(1, sqrt(s l_ch / l)) that the regularisation
+ *  applies to a facet of length @p length in pure tension (eps_V = 0) or
+ *  pure shear, l_ch = ldpmp_material_snapback_length(), s =
+ *  LDPMP_SNAPBACK_MARGIN (1 with LDPMP_SNAPBACK_OFF or without fracture).
+ *  States with a higher strength (friction under compression) get a
+ *  smaller factor at run time. */
+double ldpmp_material_strength_factor(const ldpmp_material *m, double length);
+
+/** What the snap-back rule does (or, with LDPMP_SNAPBACK_OFF, would do) to
+ *  a set of facets, before any step, in pure tension or shear. */
+typedef struct {
+  size_t count;        /**< facets surveyed */
+  size_t regularised;  /**< facets with length > s l_ch (factor < 1) */
+  double fraction;     /**< regularised / count */
+  double factor_mean;  /**< mean strength factor over the regularised ones
+                            (1 if none) */
+  double factor_worst; /**< smallest factor (1 if none) */
+  double length_max;   /**< longest facet, m */
+  double l_ch;         /**< ldpmp_material_snapback_length(), m */
+  double size_scale;   /**< s l_ch / length_max (<= 1: the factor by which
+                            the particle sizes would have to shrink so that
+                            no facet needs the rule; > 1: none needs it) */
+} ldpmp_snapback_survey;
+
+/** Survey @p n facet lengths (m) under the rule of material @p m. */
+void ldpmp_material_snapback_survey(const ldpmp_material *m,
+                                    const double *lengths, size_t n,
+                                    ldpmp_snapback_survey *out);
 
 /** Per-facet state: plain, fixed size, memcpy-able. Stresses are
  *  "effective" (undamaged) where so noted. */

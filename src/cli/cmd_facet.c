@@ -238,6 +238,12 @@ int ldpmp_cmd_facet(int argc, char **argv) {
     dt_default = opt_dt;
   }
   length = ldpmp_input_real(in, "facet.length");
+  rc = ldpmp_cli_snapback_check(in, "material", &mat, &length, 1, 0.0);
+  if (rc != LDPMP_SUCCESS) {
+    ldpmp_cli_report_error();
+    ldpmp_input_destroy(&in);
+    return ldpmp_cli_exit_code(rc);
+  }
   csv_path = opt_out ? opt_out : ldpmp_input_string(in, "output.csv");
 
   nseg = ldpmp_input_count(in, "history");

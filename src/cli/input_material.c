@@ -94,6 +94,14 @@ const ldpmp_key ldpmp_schema_material[] = {
     {.name = "compaction", .type = LDPMP_KEY_GROUP,
      .doc = "pore collapse / compaction (Eq. 34); absent: none",
      .children = compaction_keys},
+    {.name = "snapback", .type = LDPMP_KEY_ENUM,
+     .doc = "facets longer than 0.9 l_ch (l_ch = E_D min(G_ft/f_t^2, "
+            "G_fs/f_s^2)) would snap back and dissipate more than the "
+            "fracture energy: warn = regularise them (strength x sqrt(0.9 "
+            "l_c/l), w_f / that factor: B w_f per area, docs/formulation.md) "
+            "and report how many, before the first step; refuse = exit 2 if "
+            "any facet needs it; off = the unregularised law, for studies",
+     .def = "warn", .choices = "warn|refuse|off"},
     {.name = NULL}};
 
 const ldpmp_key ldpmp_schema_integrator[] = {LDPMP_SCHEMA_INTEGRATOR_KEYS,
@@ -143,7 +151,8 @@ static const struct {
     {"friction", "fracture.friction"},
     {"f_Nc0", "compaction.f_Nc0"},
     {"H_c0", "compaction.H_c0"},
-    {"eps_Ncf", "compaction.eps_Ncf"}};
+    {"eps_Ncf", "compaction.eps_Ncf"},
+    {"snapback", "snapback"}};
 
 static const char *key_of_field(const char *field, char *buf, size_t size) {
   size_t i, unit;
@@ -300,6 +309,12 @@ int ldpmp_cli_read_material(const ldpmp_input *in, const char *prefix,
                              "\"linear\")");
   }
 
+  {
+    const char *rule = ldpmp_input_string(in, join(p, sizeof p, prefix, "snapback"));
+    m->snapback = (rule != NULL && strcmp(rule, "off") == 0)
+                      ? LDPMP_SNAPBACK_OFF
+                      : LDPMP_SNAPBACK_REGULARISE;
+  }
   rc = ldpmp_material_finalize(m, &bad);
   if (rc != LDPMP_SUCCESS) {
     char msg[512], key[64];
@@ -310,6 +325,56 @@ int ldpmp_cli_read_material(const ldpmp_input *in, const char *prefix,
         msg);
   }
   warn_material(in, prefix);
+  return LDPMP_SUCCESS;
+}
+
+int ldpmp_cli_snapback_check(const ldpmp_input *in, const char *prefix,
+                             const ldpmp_material *m, const double *lengths,
+                             size_t n, double d_max) {
+  char p[256], what[256], cure[128];
+  const char *rule = ldpmp_input_string(in, join(p, sizeof p, prefix, "snapback"));
+  ldpmp_snapback_survey sv;
+  if (!m->fracture) {
+    return LDPMP_SUCCESS;
+  }
+  ldpmp_material_snapback_survey(m, lengths, n, &sv);
+  if (sv.regularised == 0) {
+    ldpmp_log_info("snap-back: no facet longer than 0.9 l_ch = %.3g mm "
+                   "(longest %.3g mm)",
+                   0.9 * sv.l_ch * 1e3, sv.length_max * 1e3);
+    return LDPMP_SUCCESS;
+  }
+  snprintf(what, sizeof what,
+           "%zu of %zu facets (%.1f %%) are longer than 0.9 l_ch = %.3g mm "
+           "(longest %.3g mm)",
+           sv.regularised, sv.count, 100.0 * sv.fraction, 0.9 * sv.l_ch * 1e3,
+           sv.length_max * 1e3);
+  if (d_max > 0.0) {
+    snprintf(cure, sizeof cure, "particles up to d_max = %.3g mm (now %.3g mm)",
+             sv.size_scale * d_max * 1e3, d_max * 1e3);
+  } else {
+    snprintf(cure, sizeof cure, "facets up to %.3g mm", 0.9 * sv.l_ch * 1e3);
+  }
+  if (rule != NULL && strcmp(rule, "refuse") == 0) {
+    return ldpmp_input_error(
+        in, p,
+        "%s and would need their strength reduced (in mode I at eps_V = 0 "
+        "or shear: to %.3f of it on average, %.3f at worst); %s need none; "
+        "or set %s = \"warn\"",
+        what, sv.factor_mean, sv.factor_worst, cure, p);
+  }
+  if (m->snapback == LDPMP_SNAPBACK_OFF) {
+    ldpmp_log_warn("snap-back: %s and, with %s = \"off\", snap back: they "
+                   "dissipate more than the fracture energy; %s would not",
+                   what, p, cure);
+    return LDPMP_SUCCESS;
+  }
+  ldpmp_log_warn("snap-back: %s: in mode I at eps_V = 0 or shear their "
+                 "strength is reduced to %.3f of it on average, %.3f at worst, "
+                 "keeping the fracture energy (the rule acts on each facet's "
+                 "state: less with a volumetric strain, more under "
+                 "friction-raised strength); %s would need none",
+                 what, sv.factor_mean, sv.factor_worst, cure);
   return LDPMP_SUCCESS;
 }
 

@@ -38,6 +38,18 @@ extern const ldpmp_key ldpmp_schema_integrator[];
 int ldpmp_cli_read_material(const ldpmp_input *in, const char *prefix,
                             ldpmp_material *m);
 
+/**
+ * The snap-back report of material.snapback, before the first step: survey
+ * the @p n facet lengths (m) of the lattice; log what the rule does (or,
+ * with "off", would have to do) to facets longer than 0.9 l_ch, and the
+ * particle size at which none would need it (@p d_max: the input's largest
+ * particle diameter, m); with "refuse" and any such facet return
+ * LDPMP_EINPUT ("FILE:LINE: material.snapback: ...", exit 2).
+ */
+int ldpmp_cli_snapback_check(const ldpmp_input *in, const char *prefix,
+                             const ldpmp_material *m, const double *lengths,
+                             size_t n, double d_max);
+
 /** Read facet_integrator / rtol / atol of the group at @p prefix
  *  (normally "solver") declared with LDPMP_SCHEMA_INTEGRATOR_KEYS. */
 int ldpmp_cli_read_integrator(const ldpmp_input *in, const char *prefix,

@@ -94,6 +94,8 @@ int ldpmp_facet_integrator_create(const ldpmp_material *m,
     w->strength_lo = (lo > 0.0 && isfinite(lo)) ? 0.99 * lo : 0.0;
     wf_lo = dmin(m->w_ft, m->w_fs);
     w->inv_wf_lo = 1.0 / wf_lo;
+    w->wf_lo = wf_lo;
+    w->regularise = (m->snapback == LDPMP_SNAPBACK_REGULARISE);
   }
   if (opt != NULL) {
     w->opt = *opt;

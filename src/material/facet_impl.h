@@ -61,6 +61,8 @@ struct ldpmp_facet_integrator {
    * w_f(omega) >= wf_lo (Eq. 27 lies between w_ft and w_fs) */
   double strength_lo;   /* Pa, a safe lower bound of Eq. 30 on [0, pi/2] */
   double inv_wf_lo;     /* 1/min(w_ft, w_fs), 1/m */
+  double wf_lo;         /* min(w_ft, w_fs), m */
+  int regularise;       /* fracture and the snap-back rule on */
   /* environment (shift.c): once set, m points to menv, a copy of the
    * caller's material m_base with shifted theta_mu and sigma_D0 */
   const ldpmp_material *m_base; /* NULL: no environment set */

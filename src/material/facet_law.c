@@ -200,6 +200,17 @@ double ldpmp_facet_overstress(const ldpmp_facet_integrator *w,
       dBdN = 0.0;
     }
   }
+  if (w->regularise) {
+    /* the snap-back rule (facet_model.h); rho is held constant in the
+     * gradient (an approximate Jacobian row where rho < 1) */
+    const double rho = ldpmp_model_snapback_factor(S, B, wf, aN, aT);
+    if (rho < 1.0) {
+      B *= rho;
+      dBdN *= rho;
+      dBdT *= rho;
+      wf /= rho;
+    }
+  }
   WN = d * aN;
   onN = WN > old->wN_max;
   if (!onN) {

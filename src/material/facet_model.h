@@ -110,6 +110,23 @@ static inline double ldpmp_model_friction_s0(const ldpmp_material *m,
   return m->f_s + m->mu0 * m->f_Nc0 * (-expm1(sigma_N / m->f_Nc0)); /* Eq. 36 */
 }
 
+/* The snap-back rule (docs/formulation.md, "Snap-back"): on a boundary of
+ * strength B and w_f, a trial effective state of equivalent stress S whose
+ * crack opening at d = 1 would be |a| = sqrt(aN^2 + aT^2) has the
+ * characteristic length l_c = K w_f / B with K = S l / |a|, i.e.
+ * l_c / l = S w_f / (B |a|). The strength factor is
+ *   rho = min(1, sqrt(s l_c / l)),  s = LDPMP_SNAPBACK_MARGIN,
+ * applied as B -> rho B, w_f -> w_f / rho (B w_f per unit area kept). */
+static inline double ldpmp_model_snapback_factor(double S, double B, double wf,
+                                                 double aN, double aT) {
+  const double a2 = aN * aN + aT * aT;
+  const double num = LDPMP_SNAPBACK_MARGIN * S * wf;
+  if (!(B * B * a2 > num * num)) { /* B |a| <= s S w_f; also a = 0, B = 0 */
+    return 1.0;
+  }
+  return sqrt(num / (B * sqrt(a2)));
+}
+
 /* Eq. 5: deviatoric strains (ND, M, L) of total strains (V, N, M, L);
  * vd = volumetric-deviatoric split (the classical split has no eps_ND). */
 static inline void ldpmp_model_dev_strain(int vd, const double eps[4],

@@ -163,6 +163,13 @@ static LDPMP_ALWAYS_INLINE int ldpmp_facet_return(
          * d_old is B exp(-w_max(d_old)/w_f) >= bound exp(-w_max/w_f,lo); a
          * trial stress below that leaves d = d_old, as the solve would
          * (h(d_old) <= 0), without Eq. 26-27 (atan2, pow) or Eq. 30. */
+        if (w->regularise) {
+          /* the snap-back rule scales B by rho <= 1 and w_f by 1/rho:
+           * rho B = min(B, sqrt(s S w_f B / |a|)) grows with B and w_f, so
+           * it is >= the same expression at the lower bounds, and
+           * exp(-w rho / w_f) >= exp(-w / w_f,lo) */
+          bound *= ldpmp_model_snapback_factor(S, bound, w->wf_lo, aN, aT);
+        }
         wlo = wmax_of(d, aN, aT, old->wN_max, old->wT_max, NULL);
         if (wlo > 0.0) {
           bound *= exp(-wlo * w->inv_wf_lo);
@@ -181,7 +188,15 @@ static LDPMP_ALWAYS_INLINE int ldpmp_facet_return(
             B = ldpmp_model_strength_t0(&w->eq30, T * inv_r, y * inv_r,
                                         NULL); /* Eq. 30 */
           }
-          if (solve_damage(S, B, wf, aN, aT, old->wN_max, old->wT_max,
+          double Bs = B, wfs = wf;
+          if (w->regularise) { /* the snap-back rule (facet_model.h) */
+            const double rho = ldpmp_model_snapback_factor(S, B, wf, aN, aT);
+            if (rho < 1.0) {
+              Bs = rho * B;
+              wfs = wf / rho;
+            }
+          }
+          if (solve_damage(S, Bs, wfs, aN, aT, old->wN_max, old->wT_max,
                            old->damage, &d) &&
               stats != NULL) {
             stats->damage_solves++;

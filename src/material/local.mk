@@ -21,6 +21,11 @@ tests_test_material_integrators_SOURCES = tests/test_material_integrators.c test
 tests_test_material_integrators_LDADD = libldpmp.la $(LDPMP_DEPS_LIBS)
 TESTS += tests/test_material_integrators
 
+check_PROGRAMS += tests/test_material_snapback
+tests_test_material_snapback_SOURCES = tests/test_material_snapback.c tests/material_util.h
+tests_test_material_snapback_LDADD = libldpmp.la $(LDPMP_DEPS_LIBS)
+TESTS += tests/test_material_snapback
+
 ldpmp_SOURCES += src/cli/cmd_facet.c src/cli/input_material.c src/cli/input_material.h
 
 TESTS += tests/test_facet_cli.sh

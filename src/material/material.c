@@ -178,6 +178,10 @@ int ldpmp_material_finalize(ldpmp_material *m, const char **bad_field) {
           "Eq. 30-32 need f_s >= 2 mu0 f_t = %g Pa (got f_s = %g Pa)",
           2.0 * m->mu0 * m->f_t, m->f_s);
     }
+    if (m->snapback != LDPMP_SNAPBACK_REGULARISE &&
+        m->snapback != LDPMP_SNAPBACK_OFF) {
+      BAD("snapback", "unknown snap-back rule %d", (int)m->snapback);
+    }
     if (m->friction != LDPMP_FRICTION_EXPONENTIAL &&
         m->friction != LDPMP_FRICTION_LINEAR) {
       BAD("friction", "unknown friction law %d", (int)m->friction);
@@ -248,4 +252,52 @@ double ldpmp_material_snapback_length(const ldpmp_material *m) {
   a = m->G_ft / (m->f_t * m->f_t);
   b = m->G_fs / (m->f_s * m->f_s);
   return m->E_D * (a < b ? a : b);
+}
+
+/* the factor of the rule for a characteristic length lc, whatever the
+ * policy */
+static double rule_factor(double lc, double length) {
+  if (!(length > LDPMP_SNAPBACK_MARGIN * lc)) {
+    return 1.0;
+  }
+  return sqrt(LDPMP_SNAPBACK_MARGIN * lc / length);
+}
+
+double ldpmp_material_strength_factor(const ldpmp_material *m, double length) {
+  if (!m->fracture || m->snapback == LDPMP_SNAPBACK_OFF) {
+    return 1.0;
+  }
+  return rule_factor(ldpmp_material_snapback_length(m), length);
+}
+
+void ldpmp_material_snapback_survey(const ldpmp_material *m,
+                                    const double *lengths, size_t n,
+                                    ldpmp_snapback_survey *out) {
+  size_t k;
+  double sum = 0.0;
+  memset(out, 0, sizeof(*out));
+  out->count = n;
+  out->factor_mean = 1.0;
+  out->factor_worst = 1.0;
+  out->l_ch = ldpmp_material_snapback_length(m);
+  for (k = 0; k < n; k++) {
+    const double f = rule_factor(out->l_ch, lengths[k]);
+    if (lengths[k] > out->length_max) {
+      out->length_max = lengths[k];
+    }
+    if (f < 1.0) {
+      out->regularised++;
+      sum += f;
+      if (f < out->factor_worst) {
+        out->factor_worst = f;
+      }
+    }
+  }
+  if (out->regularised > 0) {
+    out->factor_mean = sum / (double)out->regularised;
+  }
+  out->fraction = n > 0 ? (double)out->regularised / (double)n : 0.0;
+  out->size_scale = out->length_max > 0.0
+                        ? LDPMP_SNAPBACK_MARGIN * out->l_ch / out->length_max
+                        : INFINITY;
 }
