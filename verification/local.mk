@@ -13,7 +13,8 @@ verify_drivers = \
 	verification/03-long-term-creep/driver \
 	verification/05-strength-envelope/driver \
 	verification/07-compaction/driver \
-	verification/09-snapback/driver
+	verification/09-snapback/driver \
+	verification/11-facet-length/driver
 
 # Built by `make` too (small programs) so that a broken driver is noticed
 # at once; never installed.
@@ -40,6 +41,9 @@ verification_09_snapback_driver_SOURCES = \
 	verification/09-snapback/driver.c verification/common/vcommon.h \
 	tests/bar_util.h
 verification_09_snapback_driver_LDADD = libldpmp.la $(LDPMP_DEPS_LIBS)
+verification_11_facet_length_driver_SOURCES = \
+	verification/11-facet-length/driver.c verification/common/vcommon.h
+verification_11_facet_length_driver_LDADD = libldpmp.la $(LDPMP_DEPS_LIBS)
 
 VERIFY_ENV = LDPMP='$(abs_top_builddir)/ldpmp' PYTHON_VTK='$(PYTHON_VTK)' \
 	VERIFY_BINDIR='$(abs_top_builddir)/verification' \
@@ -87,7 +91,9 @@ EXTRA_DIST += tests/test_verify_cli.sh verification/run.sh verification/README.m
 	verification/08-structure-integrators/study.sh \
 	verification/08-structure-integrators/analyse.py \
 	verification/08-structure-integrators/creep.cfg.in \
-	verification/08-structure-integrators/tension.cfg.in
+	verification/08-structure-integrators/tension.cfg.in \
+	verification/11-facet-length/meta verification/11-facet-length/README.md \
+	verification/11-facet-length/plot.py
 
 clean-local: clean-verify
 clean-verify:

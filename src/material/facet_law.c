@@ -203,7 +203,8 @@ double ldpmp_facet_overstress(const ldpmp_facet_integrator *w,
   if (w->regularise) {
     /* the snap-back rule (facet_model.h); rho is held constant in the
      * gradient (an approximate Jacobian row where rho < 1) */
-    const double rho = ldpmp_model_snapback_factor(S, B, wf, aN, aT);
+    const double rho =
+        ldpmp_model_snapback_factor(S, B, wf, aN, aT, c->length, m->E_D);
     if (rho < 1.0) {
       B *= rho;
       dBdN *= rho;

@@ -112,19 +112,29 @@ static inline double ldpmp_model_friction_s0(const ldpmp_material *m,
 
 /* The snap-back rule (docs/formulation.md, "Snap-back"): on a boundary of
  * strength B and w_f, a trial effective state of equivalent stress S whose
- * crack opening at d = 1 would be |a| = sqrt(aN^2 + aT^2) has the
- * characteristic length l_c = K w_f / B with K = S l / |a|, i.e.
- * l_c / l = S w_f / (B |a|). The strength factor is
+ * crack opening at d = 1 would be |a| = sqrt(aN^2 + aT^2) has the secant
+ * modulus K = S l / |a| and the characteristic length l_c = K w_f / B. The
+ * strength factor is
  *   rho = min(1, sqrt(s l_c / l)),  s = LDPMP_SNAPBACK_MARGIN,
- * applied as B -> rho B, w_f -> w_f / rho (B w_f per unit area kept). */
+ * applied as B -> rho B, w_f -> w_f / rho (B w_f per unit area kept), with
+ * K taken >= E_D (the modulus of mode I at eps_V = 0): a state whose
+ * normal stress nearly cancels between its volumetric and deviatoric
+ * parts has K -> 0 and would otherwise lose all its strength. l: facet
+ * length, ED = E_D. */
 static inline double ldpmp_model_snapback_factor(double S, double B, double wf,
-                                                 double aN, double aT) {
+                                                 double aN, double aT, double l,
+                                                 double ED) {
   const double a2 = aN * aN + aT * aT;
-  const double num = LDPMP_SNAPBACK_MARGIN * S * wf;
-  if (!(B * B * a2 > num * num)) { /* B |a| <= s S w_f; also a = 0, B = 0 */
+  const double swf = LDPMP_SNAPBACK_MARGIN * wf;
+  double a, Seff;
+  /* rho < 1 needs both B l > s w_f E_D and B |a| > s w_f S (also false for
+   * a = 0, B = 0) */
+  if (!(B * l > swf * ED) || !(B * B * a2 > (swf * S) * (swf * S))) {
     return 1.0;
   }
-  return sqrt(num / (B * sqrt(a2)));
+  a = sqrt(a2);
+  Seff = dmax(S, ED * a / l); /* K l / |a| with K >= E_D */
+  return sqrt(swf * Seff / (B * a));
 }
 
 /* Eq. 5: deviatoric strains (ND, M, L) of total strains (V, N, M, L);

@@ -165,10 +165,11 @@ static LDPMP_ALWAYS_INLINE int ldpmp_facet_return(
          * (h(d_old) <= 0), without Eq. 26-27 (atan2, pow) or Eq. 30. */
         if (w->regularise) {
           /* the snap-back rule scales B by rho <= 1 and w_f by 1/rho:
-           * rho B = min(B, sqrt(s S w_f B / |a|)) grows with B and w_f, so
+           * rho B = min(B, sqrt(s K w_f B / l)) grows with B and w_f, so
            * it is >= the same expression at the lower bounds, and
            * exp(-w rho / w_f) >= exp(-w / w_f,lo) */
-          bound *= ldpmp_model_snapback_factor(S, bound, w->wf_lo, aN, aT);
+          bound *= ldpmp_model_snapback_factor(S, bound, w->wf_lo, aN, aT,
+                                               length, m->E_D);
         }
         wlo = wmax_of(d, aN, aT, old->wN_max, old->wT_max, NULL);
         if (wlo > 0.0) {
@@ -190,7 +191,8 @@ static LDPMP_ALWAYS_INLINE int ldpmp_facet_return(
           }
           double Bs = B, wfs = wf;
           if (w->regularise) { /* the snap-back rule (facet_model.h) */
-            const double rho = ldpmp_model_snapback_factor(S, B, wf, aN, aT);
+            const double rho =
+                ldpmp_model_snapback_factor(S, B, wf, aN, aT, length, m->E_D);
             if (rho < 1.0) {
               Bs = rho * B;
               wfs = wf / rho;
