@@ -42,6 +42,14 @@ cfg bad2 "$w/out_bad" "$PLATENS" 'segments = ( { duration = 1.0; } ); channels =
 [ $rc -eq 2 ] && grep -q "loading.channels.\[0\].values: expected one value per segment" "$w/err" && [ ! -e "$w/out_bad" ]
 ok $? "one value per segment enforced (exit 2)"
 
+# material.snapback = "refuse" with facets longer than 0.9 l_ch (neat-resin
+# f_t, G_ft: l_ch = 0.13 mm): exit 2 naming the key, nothing written
+cfg sb "$w/out_sb" "$PLATENS" "$TENS" "" |
+  sed 's/fracture = {/snapback = "refuse"; fracture = {/; s/f_t = 20.0e6/f_t = 60.0e6/; s/G_ft = 1500.0/G_ft = 200.0/' > "$w/sb.cfg"
+"$LDPMP" run "$w/sb.cfg" >/dev/null 2>"$w/err"; rc=$?
+[ $rc -eq 2 ] && grep -q "sb.cfg:[0-9]*: material.snapback: .* facets (100.0 %) are longer than 0.9 l_ch" "$w/err" && [ ! -e "$w/out_sb" ]
+ok $? "snapback = refuse with long facets: exit 2, material.snapback named, no output ($(head -c 200 "$w/err" | tr '\n' ' '))"
+
 # 3. missing supports: only the pulled platen -> rigid modes named, exit 2
 cfg sing "$w/out_sing" 'platens = ( { name = "top"; face = "z+"; contact = "frictionless"; } );' "$TENS" "" > "$w/sing.cfg"
 "$LDPMP" run "$w/sing.cfg" >/dev/null 2>"$w/err"; rc=$?

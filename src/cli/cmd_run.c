@@ -452,6 +452,12 @@ int ldpmp_cmd_run(int argc, char **argv) {
                  "tetrahedra, %zu facets",
                  gst.particle_count, gst.surface_node_count, mesh->tet_count,
                  mesh->facet_count);
+  /* what material.snapback does to the facets, before the first step */
+  rc = ldpmp_cli_snapback_check(in, "material", &mat, mesh->facet_length,
+                                mesh->facet_count, popt.d_max);
+  if (rc) {
+    goto fail;
+  }
   rc = ldpmp_cli_build_bc(in, mesh, &cfg, &bc);
   if (rc) {
     goto fail;
