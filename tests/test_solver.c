@@ -285,6 +285,11 @@ int main(void) {
     mat.G_fs = 200.0;
     mat.mu0 = 0.2;
     mat.friction = LDPMP_FRICTION_LINEAR;
+    /* the unregularised law, whose figures docs/formulation.md "Fracture
+       energy" analyses (l_ch in shear is 1.15 mm here, below the facets:
+       with the snap-back rule the same run dissipates 227 J/m^2 instead of
+       279, docs/formulation.md "Snap-back") */
+    mat.snapback = LDPMP_SNAPBACK_OFF;
     const char *bad;
     if (ldpmp_material_finalize(&mat, &bad)) {
       printf("# %s\n", ldpmp_error_message());
