@@ -2,7 +2,8 @@
  * @file material.h
  * @brief The LDPM-P facet law: parameters, per-facet state, and two
  *        integrators (the paper's explicit exponential scheme and CVODE)
- *        of the same rate equations.
+ *        of the same rate equations, each bound through an operation
+ *        table (src/material/facet_impl.h).
  *
  * Units: SI throughout (Pa, m, s, J/m^3). Equation numbers refer to
  * shared/reference/ldpm-p-paper.md; every decision the paper leaves open is
@@ -151,8 +152,10 @@ double ldpmp_material_compaction_boundary(const ldpmp_material *m,
 
 /** Longest facet (m) whose softening does not snap back under strain
  *  control, estimated as E_D min(G_ft/f_t^2, G_fs/f_s^2) (pure tension with
- *  eps_V = 0, pure shear); longer facets dissipate more than G_f per unit
- *  area (docs/formulation.md). INFINITY without fracture. */
+ *  eps_V = 0, pure shear): the characteristic length l_ch. Unregularised
+ *  (LDPMP_SNAPBACK_OFF), longer facets dissipate more than G_f per unit
+ *  area; the default rule scales their strength (docs/formulation.md,
+ *  "Snap-back"). INFINITY without fracture. */
 double ldpmp_material_snapback_length(const ldpmp_material *m);
 
 /** Strength factor rho = min(1, sqrt(s l_ch / l)) that the regularisation
