@@ -16,6 +16,7 @@ AM_LDFLAGS = $(OPENMP_CFLAGS)
 
 lib_LTLIBRARIES = libldpmp.la
 libldpmp_la_SOURCES =
+libldpmp_la_CFLAGS = $(AM_CFLAGS) $(LDPMP_VISIBILITY_CFLAGS)
 libldpmp_la_LIBADD = $(LDPMP_DEPS_LIBS)
 libldpmp_la_LDFLAGS = -version-info $(LDPMP_LT_VERSION)
 
@@ -54,6 +55,14 @@ AM_TESTS_ENVIRONMENT = \
 	top_srcdir='$(abs_top_srcdir)'; export top_srcdir; \
 	top_builddir='$(abs_top_builddir)'; export top_builddir; \
 	LDPMP_SCRIPTDIR='$(abs_top_srcdir)/scripts'; export LDPMP_SCRIPTDIR;
+
+## the shared library exports exactly the public API (nm -D); the test and
+## the benchmark that reach internals include tests/internal.h and link the
+## static library
+TESTS += tests/test_exports.sh
+EXTRA_DIST += tests/test_exports.sh tests/internal.h
+tests_test_material_integrators_LDFLAGS = $(AM_LDFLAGS) -static
+bench_bench_mesh_LDFLAGS = $(AM_LDFLAGS) -static
 
 include $(srcdir)/src/core/local.mk
 include $(srcdir)/src/io/local.mk

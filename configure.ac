@@ -101,6 +101,18 @@ LDPMP_DEPS_LIBS="$SUNDIALS_LIBS $SUITESPARSE_LIBS $QHULL_LIBS $LIBCONFIG_LIBS $G
 AC_SUBST([LDPMP_DEPS_CFLAGS])
 AC_SUBST([LDPMP_DEPS_LIBS])
 
+# ---------------------------------------------------------------- exported symbols
+# libldpmp is compiled with hidden visibility; the public headers mark their
+# declarations default (LDPMP_BEGIN_DECLS in include/ldpmp/core.h).
+LDPMP_VISIBILITY_CFLAGS=""
+AC_MSG_CHECKING([whether $CC accepts -fvisibility=hidden])
+save_CFLAGS="$CFLAGS"; CFLAGS="$CFLAGS -fvisibility=hidden -Werror"
+AC_COMPILE_IFELSE([AC_LANG_PROGRAM([[__attribute__((visibility("default"))) int f(void);]], [[]])],
+  [LDPMP_VISIBILITY_CFLAGS="-fvisibility=hidden"; AC_MSG_RESULT([yes])],
+  [AC_MSG_RESULT([no (every symbol is exported)])])
+CFLAGS="$save_CFLAGS"
+AC_SUBST([LDPMP_VISIBILITY_CFLAGS])
+
 # ---------------------------------------------------------------- Python with VTK (tests, plots)
 # Debian's python3-vtk9 / python3-matplotlib belong to /usr/bin/python3; another
 # python3 may come first on PATH, so pick the first interpreter that imports vtk.

@@ -18,7 +18,7 @@
 #include <string.h>
 #include <sys/resource.h>
 
-#include "geometry/geometry_impl.h"
+#include "../tests/internal.h"
 #include "ldpmp/geometry.h"
 
 static double peak_rss_bytes(void) {

@@ -8,7 +8,7 @@
 
 #include "tap.h"
 #include "material_util.h"
-#include "material/facet_impl.h"
+#include "internal.h"
 
 static void eyring_chain(ldpmp_material *m, int fracture) {
   static const double th[4] = {0.13, 1.1, 9.7, 83.0};

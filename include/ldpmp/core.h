@@ -20,9 +20,29 @@
 #include <stdint.h>
 #include <stdio.h>
 
-#ifdef __cplusplus
-extern "C" {
+/* LDPMP_BEGIN_DECLS ... LDPMP_END_DECLS enclose the declarations of every
+ * public header: C linkage from C++, and default visibility, so that
+ * libldpmp, compiled with -fvisibility=hidden, exports exactly what
+ * include/ldpmp/ declares (tests/test_exports.sh checks it with nm -D).
+ * LDPMP_API marks a single declaration the same way. */
+#if defined(__GNUC__) && __GNUC__ >= 4
+#define LDPMP_API __attribute__((visibility("default")))
+#define LDPMP_VISIBILITY_PUSH_ _Pragma("GCC visibility push(default)")
+#define LDPMP_VISIBILITY_POP_ _Pragma("GCC visibility pop")
+#else
+#define LDPMP_API
+#define LDPMP_VISIBILITY_PUSH_
+#define LDPMP_VISIBILITY_POP_
 #endif
+#ifdef __cplusplus
+#define LDPMP_BEGIN_DECLS extern "C" { LDPMP_VISIBILITY_PUSH_
+#define LDPMP_END_DECLS LDPMP_VISIBILITY_POP_ }
+#else
+#define LDPMP_BEGIN_DECLS LDPMP_VISIBILITY_PUSH_
+#define LDPMP_END_DECLS LDPMP_VISIBILITY_POP_
+#endif
+
+LDPMP_BEGIN_DECLS
 
 /** Status codes. 0 is success; all errors are positive. */
 typedef enum {
@@ -172,7 +192,5 @@ double ldpmp_rng_range(ldpmp_rng *rng, double lo, double hi);
 /** Library version string, e.g. "0.1.0". */
 const char *ldpmp_version(void);
 
-#ifdef __cplusplus
-}
-#endif
+LDPMP_END_DECLS
 #endif /* LDPMP_CORE_H */

@@ -17,9 +17,7 @@
 #include <stddef.h>
 #include "ldpmp/core.h"
 
-#ifdef __cplusplus
-extern "C" {
-#endif
+LDPMP_BEGIN_DECLS
 
 typedef struct ldpmp_csv ldpmp_csv;
 
@@ -44,7 +42,5 @@ int ldpmp_csv_commit(ldpmp_csv **c, const char *name);
  *  NULL. */
 void ldpmp_csv_close(ldpmp_csv **c);
 
-#ifdef __cplusplus
-}
-#endif
+LDPMP_END_DECLS
 #endif /* LDPMP_CSV_H */

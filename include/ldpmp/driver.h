@@ -35,9 +35,7 @@
 #include "ldpmp/lattice.h"
 #include "ldpmp/solver.h"
 
-#ifdef __cplusplus
-extern "C" {
-#endif
+LDPMP_BEGIN_DECLS
 
 /** Results of one completed (global) step: the unit of output. */
 typedef struct {
@@ -283,7 +281,5 @@ long ldpmp_driver_checkpoint_step(const ldpmp_driver *d);
  *  src/driver/checkpoint.c. */
 int ldpmp_driver_restart(ldpmp_driver *d, const char *path);
 
-#ifdef __cplusplus
-}
-#endif
+LDPMP_END_DECLS
 #endif /* LDPMP_DRIVER_H */

@@ -43,9 +43,7 @@
 #include "ldpmp/core.h"
 #include "ldpmp/mesh.h"
 
-#ifdef __cplusplus
-extern "C" {
-#endif
+LDPMP_BEGIN_DECLS
 
 /** Maximum number of points of a tabulated sieve curve. */
 #define LDPMP_SIEVE_MAX 64
@@ -168,8 +166,10 @@ double ldpmp_specimen_surface_distance(const ldpmp_specimen *spec,
  * Check specimen and options for consistency (d_min < d_max, fraction in
  * (0, 0.75), specimen larger than d_max (plus clearance), notch inside the
  * beam, sieve table monotone, ...).
- * @param[out] bad_key relative key of the offending value, e.g.
- *             "particles.d_min" or "specimen.notch_depth" (may be NULL).
+ * @param[out] bad_key name of the offending member of @p spec or @p opt
+ *             ("d_min", "sieve_diameter", "notch_depth", "size", ...; may
+ *             be NULL); a caller that read them from a file maps it to its
+ *             own key.
  * @return LDPMP_SUCCESS or LDPMP_EINVAL with a message.
  */
 int ldpmp_geometry_validate(const ldpmp_specimen *spec,
@@ -269,7 +269,5 @@ int ldpmp_geometry_generate(const ldpmp_specimen *spec,
 void ldpmp_geometry_print_summary(FILE *f, const ldpmp_mesh *mesh,
                                   const ldpmp_geometry_stats *stats);
 
-#ifdef __cplusplus
-}
-#endif
+LDPMP_END_DECLS
 #endif /* LDPMP_GEOMETRY_H */

@@ -30,9 +30,7 @@
 #include <stdio.h>
 #include "ldpmp/core.h"
 
-#ifdef __cplusplus
-extern "C" {
-#endif
+LDPMP_BEGIN_DECLS
 
 typedef enum {
   LDPMP_KEY_END = 0,   /**< (unused marker) */
@@ -133,7 +131,5 @@ int ldpmp_input_write_flat(const ldpmp_input *in, FILE *f,
                            const char *const *include,
                            const char *const *exclude);
 
-#ifdef __cplusplus
-}
-#endif
+LDPMP_END_DECLS
 #endif /* LDPMP_INPUT_H */

@@ -40,9 +40,7 @@
 #include "ldpmp/mesh.h"
 #include "ldpmp/material.h"
 
-#ifdef __cplusplus
-extern "C" {
-#endif
+LDPMP_BEGIN_DECLS
 
 /** How the volumetric strain eps_V handed to a facet is computed. */
 typedef enum {
@@ -182,7 +180,5 @@ void ldpmp_facet_bmatrix(const double xi[3], const double xj[3],
                          const double m[3], const double l[3], double length,
                          double B[36]);
 
-#ifdef __cplusplus
-}
-#endif
+LDPMP_END_DECLS
 #endif /* LDPMP_LATTICE_H */

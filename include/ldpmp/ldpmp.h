@@ -15,6 +15,9 @@
 #include "ldpmp/geometry.h"
 #include "ldpmp/vtk.h"
 #include "ldpmp/lattice.h"
+#include "ldpmp/linsolve.h"
+#include "ldpmp/bc.h"
+#include "ldpmp/loading.h"
 #include "ldpmp/solver.h"
 #include "ldpmp/driver.h"
 

@@ -24,9 +24,7 @@
 #include <stddef.h>
 #include "ldpmp/core.h"
 
-#ifdef __cplusplus
-extern "C" {
-#endif
+LDPMP_BEGIN_DECLS
 
 /** Maximum number of Maxwell units of the deviatoric chain (PEEK has 16). */
 #define LDPMP_CHAIN_MAX 16
@@ -306,7 +304,5 @@ double ldpmp_facet_creep_strain(const ldpmp_facet_state *s);
  *  friction + viscous, as work minus stored energy. */
 double ldpmp_facet_dissipated(const ldpmp_facet_state *s);
 
-#ifdef __cplusplus
-}
-#endif
+LDPMP_END_DECLS
 #endif /* LDPMP_MATERIAL_H */

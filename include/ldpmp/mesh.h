@@ -21,9 +21,7 @@
 #include <stddef.h>
 #include "ldpmp/core.h"
 
-#ifdef __cplusplus
-extern "C" {
-#endif
+LDPMP_BEGIN_DECLS
 
 /** Node kinds. */
 enum { LDPMP_NODE_PARTICLE = 0, LDPMP_NODE_SURFACE = 1 };
@@ -77,7 +75,5 @@ int ldpmp_mesh_alloc(size_t node_count, size_t tet_count, ldpmp_mesh **out);
 /** Free the mesh and all its arrays; NULL-safe; sets *mesh to NULL. */
 void ldpmp_mesh_destroy(ldpmp_mesh **mesh);
 
-#ifdef __cplusplus
-}
-#endif
+LDPMP_END_DECLS
 #endif /* LDPMP_MESH_H */

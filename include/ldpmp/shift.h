@@ -26,9 +26,7 @@
 #include "ldpmp/core.h"
 #include "ldpmp/material.h"
 
-#ifdef __cplusplus
-extern "C" {
-#endif
+LDPMP_BEGIN_DECLS
 
 /** Molar gas constant (J/(mol K)), for the Arrhenius shift. */
 #define LDPMP_GAS_CONSTANT 8.314462618
@@ -102,7 +100,5 @@ int ldpmp_environment_step(const ldpmp_environment *e, double t0, double t1,
 int ldpmp_facet_integrator_set_environment(ldpmp_facet_integrator *w,
                                            double rate_factor, double sigma_D0);
 
-#ifdef __cplusplus
-}
-#endif
+LDPMP_END_DECLS
 #endif /* LDPMP_SHIFT_H */

@@ -1,10 +1,11 @@
 /**
  * @file solver.h
- * @brief Quasi-static solver of the LDPM lattice: sparse linear solvers
- *        (KLU, CHOLMOD, UMFPACK behind one interface), boundary conditions
- *        (supports, rigid platens tied to a 6-DOF master), loading channels
- *        over a piecewise-linear time grid, Newton with line search, held
- *        (modified) tangents and step cutting.
+ * @brief Quasi-static solver of the LDPM lattice: reduction to the free
+ *        unknowns, Newton with line search and held (modified) tangents on
+ *        one time interval. Its parts have their own headers, included
+ *        here: linsolve.h (sparse linear solvers), bc.h (boundary
+ *        conditions), loading.h (loading history); the time stepping is
+ *        the driver's (driver.h).
  *
  * Units: SI (m, rad, N, N m, s, J).
  *
@@ -24,138 +25,11 @@
 #include "ldpmp/core.h"
 #include "ldpmp/lattice.h"
 #include "ldpmp/shift.h"
+#include "ldpmp/linsolve.h"
+#include "ldpmp/bc.h"
+#include "ldpmp/loading.h"
 
-#ifdef __cplusplus
-extern "C" {
-#endif
-
-/* ------------------------------------------------------- linear solvers */
-
-typedef enum {
-  LDPMP_LINEAR_AUTO = 0, /**< CHOLMOD while the matrix is symmetric positive
-                              definite; otherwise KLU (n < 20000) or
-                              UMFPACK; the choice is logged */
-  LDPMP_LINEAR_KLU = 1,
-  LDPMP_LINEAR_CHOLMOD = 2,
-  LDPMP_LINEAR_UMFPACK = 3
-} ldpmp_linear_kind;
-
-const char *ldpmp_linear_name(ldpmp_linear_kind kind);
-
-typedef struct {
-  long analyses;        /**< symbolic analyses (once per pattern) */
-  long factorizations;  /**< numeric (re)factorisations */
-  long solves;
-  double analyze_seconds, factor_seconds, solve_seconds;
-  double factor_nnz;    /**< nonzeros of the factor(s) of the last factor */
-  ldpmp_linear_kind active; /**< the library in use */
-} ldpmp_linsolve_stats;
-
-typedef struct ldpmp_linsolve ldpmp_linsolve;
-
-/**
- * Linear solver for the square CSC pattern (n, colptr, rowind) (sorted row
- * indices, symmetric pattern, arrays must outlive the solver). The symbolic
- * analysis is done at the first factorisation and never again.
- */
-int ldpmp_linsolve_create(ldpmp_linear_kind kind, size_t n, const int *colptr,
-                          const int *rowind, ldpmp_linsolve **out);
-/** Numeric factorisation of @p values (nnz, in the pattern). Returns
- *  LDPMP_ESINGULAR for a singular (or, for CHOLMOD alone, indefinite)
- *  matrix. */
-int ldpmp_linsolve_factor(ldpmp_linsolve *s, const double *values);
-/** Solve A x = b with the last factorisation (x may alias b). */
-int ldpmp_linsolve_solve(ldpmp_linsolve *s, const double *b, double *x);
-void ldpmp_linsolve_get_stats(const ldpmp_linsolve *s,
-                              ldpmp_linsolve_stats *st);
-void ldpmp_linsolve_destroy(ldpmp_linsolve **s);
-/** AUTO only: continue with library @p kind (restart: the choice made
- *  before the checkpoint). No-op for an explicitly chosen library. */
-void ldpmp_linsolve_set_active(ldpmp_linsolve *s, ldpmp_linear_kind kind);
-
-/* ------------------------------------------------ boundary conditions */
-
-/** Kind of an extended DOF. */
-typedef enum {
-  LDPMP_DOF_FREE = 0,
-  LDPMP_DOF_PRESCRIBED = 1,
-  LDPMP_DOF_FORCE = 2
-} ldpmp_dof_kind;
-
-/** Platen contact. */
-typedef enum {
-  LDPMP_CONTACT_BONDED = 0,      /**< translations and rotations tied */
-  LDPMP_CONTACT_FRICTIONLESS = 1 /**< only the normal translation tied */
-} ldpmp_contact;
-
-/** Boundary conditions on a lattice (opaque builder). */
-typedef struct ldpmp_bc ldpmp_bc;
-
-int ldpmp_bc_create(const ldpmp_mesh *mesh, ldpmp_bc **out);
-void ldpmp_bc_destroy(ldpmp_bc **bc);
-
-/**
- * Fix (prescribe zero) DOF components @p comp_mask (bit c for DOF c of the
- * node, 0..5 = ux uy uz rx ry rz) of the @p count nodes.
- */
-int ldpmp_bc_fix(ldpmp_bc *bc, const size_t *nodes, size_t count,
-                 unsigned comp_mask);
-/**
- * Add a rigid platen tying @p nodes to a new 6-DOF master placed at their
- * centroid; @p normal_axis (0..2) is the platen normal (used by
- * frictionless contact). All master DOFs start PRESCRIBED zero.
- * @param[out] platen index of the new platen.
- */
-int ldpmp_bc_add_platen(ldpmp_bc *bc, const size_t *nodes, size_t count,
-                        ldpmp_contact contact, int normal_axis, int *platen);
-/** Extended index of component c (0..5) of platen p. */
-size_t ldpmp_bc_platen_dof(const ldpmp_bc *bc, int platen, int c);
-/** Number of extended DOFs. */
-size_t ldpmp_bc_ext_count(const ldpmp_bc *bc);
-/** Set an extended DOF's kind and loading channel (channel < 0: value 0).
- *  The value applied is scale * channel value (m, rad or N, N m). */
-int ldpmp_bc_set(ldpmp_bc *bc, size_t ext_dof, ldpmp_dof_kind kind,
-                 int channel, double scale);
-
-/**
- * The rigid-body modes of the whole specimen (3 translations, 3 rotations
- * about its centroid) left unconstrained by the prescribed DOFs. Writes a
- * human-readable description to @p buf (e.g. "translation y; rotation
- * about z (through 0.01, 0.01, 0.02 m)") and returns the number of free
- * combinations (0: all six are blocked).
- */
-int ldpmp_bc_free_rigid_modes(const ldpmp_bc *bc, char *buf, size_t size);
-
-/* ------------------------------------------------------ loading history */
-
-/** A time segment: duration (s), number of steps, step growth ratio
- *  (dt_{i+1} = growth dt_i; 1 = uniform; > 1 for long holds). */
-typedef struct {
-  double duration;
-  long steps;
-  double growth;
-} ldpmp_segment;
-
-#define LDPMP_CHANNEL_MAX 8
-#define LDPMP_SEGMENT_MAX 64
-
-/** Loading: the time grid (segments) and per channel its control kind and
- *  the value at the end of each segment (start value 0, linear in time
- *  within a segment). */
-typedef struct {
-  size_t segment_count;
-  ldpmp_segment segment[LDPMP_SEGMENT_MAX];
-  size_t channel_count;
-  int channel_force[LDPMP_CHANNEL_MAX]; /**< 0 displacement, 1 force */
-  double channel_value[LDPMP_CHANNEL_MAX][LDPMP_SEGMENT_MAX];
-} ldpmp_loading;
-
-/** Total number of steps and the time at the end of global step @p step
- *  (1-based; step 0 is t = 0). */
-long ldpmp_loading_step_count(const ldpmp_loading *ld);
-double ldpmp_loading_time(const ldpmp_loading *ld, long step);
-/** Value of channel @p ch at time @p t (piecewise linear). */
-double ldpmp_loading_value(const ldpmp_loading *ld, size_t ch, double t);
+LDPMP_BEGIN_DECLS
 
 /* --------------------------------------------------------------- solver */
 
@@ -289,7 +163,5 @@ int ldpmp_solver_solve_indirect(ldpmp_solver *s, double t0, double t1,
                                 const double *c, double m_target,
                                 double *lambda, ldpmp_solve_stats *st);
 
-#ifdef __cplusplus
-}
-#endif
+LDPMP_END_DECLS
 #endif /* LDPMP_SOLVER_H */

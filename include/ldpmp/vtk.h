@@ -28,9 +28,7 @@
 #include "ldpmp/core.h"
 #include "ldpmp/mesh.h"
 
-#ifdef __cplusplus
-extern "C" {
-#endif
+LDPMP_BEGIN_DECLS
 
 /** VTK cell types used by ldpmp (values are VTK's). */
 enum {
@@ -144,7 +142,5 @@ void ldpmp_facet_surface_displacement(const ldpmp_facet_surface *s,
 /** Free; NULL-safe, sets *s to NULL. */
 void ldpmp_facet_surface_destroy(ldpmp_facet_surface **s);
 
-#ifdef __cplusplus
-}
-#endif
+LDPMP_END_DECLS
 #endif /* LDPMP_VTK_H */

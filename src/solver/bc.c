@@ -98,7 +98,7 @@ int ldpmp_bc_add_platen(ldpmp_bc *bc, const size_t *nodes, size_t count,
   }
   if (bc->platen_count == bc->platen_cap) {
     size_t cap = bc->platen_cap ? 2 * bc->platen_cap : 4;
-    ldpmp_platen *np = realloc(bc->platen, cap * sizeof *np);
+    solver_platen *np = realloc(bc->platen, cap * sizeof *np);
     if (!np) {
       return LDPMP_ERROR(LDPMP_ENOMEM, "bc: out of memory");
     }
@@ -106,7 +106,7 @@ int ldpmp_bc_add_platen(ldpmp_bc *bc, const size_t *nodes, size_t count,
     bc->platen_cap = cap;
   }
   int p = (int)bc->platen_count;
-  ldpmp_platen *P = &bc->platen[p];
+  solver_platen *P = &bc->platen[p];
   memset(P, 0, sizeof *P);
   P->nodes = malloc(count * sizeof(size_t));
   if (!P->nodes) {
@@ -275,7 +275,7 @@ int ldpmp_bc_free_rigid_modes(const ldpmp_bc *bc, char *buf, size_t size) {
   int dependents[16 * 6];
   memset(dependents, 0, sizeof dependents);
   for (size_t p = 0; p < np; p++) {
-    const ldpmp_platen *P = &bc->platen[p];
+    const solver_platen *P = &bc->platen[p];
     for (int c = 0; c < 6; c++) {
       int tied = (P->contact == LDPMP_CONTACT_BONDED) || c == P->normal_axis;
       if (!tied) {

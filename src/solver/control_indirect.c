@@ -24,8 +24,8 @@ int ldpmp_solver_measure_weights(const ldpmp_solver *s, const size_t *nodes_a,
   if (count_b == 0) {
     return LDPMP_ERROR(LDPMP_EINVAL, "measure: the node set b is empty");
   }
-  size_t nn = s->ndof / 6;
-  double *w = calloc(s->ndof + 1, sizeof(double));
+  size_t nn = s->dof_count / 6;
+  double *w = calloc(s->dof_count + 1, sizeof(double));
   if (!w) {
     return LDPMP_ERROR(LDPMP_ENOMEM, "measure: out of memory");
   }
@@ -61,7 +61,7 @@ static int evaluate(ldpmp_solver *s, double dt, ldpmp_tangent_kind tangent,
                     ldpmp_lattice_stats *acc) {
   ldpmp_lattice_stats ls;
   ldpmp_solver_expand_(s, s->v_trial, s->u);
-  int rc = ldpmp_lattice_evaluate(s->lat, s->u, dt, tangent, s->f, s->kfull,
+  int rc = ldpmp_lattice_evaluate(s->lat, s->u, dt, tangent, s->f, s->k_full,
                                   &ls);
   acc->facet.advances += ls.facet.advances;
   acc->facet.steps += ls.facet.steps;
@@ -85,9 +85,9 @@ static int bordered(ldpmp_solver *s, double t0, double t1, const double *c,
                     double *P, double *Fref, double *gP, double *q,
                     double *duq, double *y) {
   double dt = t1 - t0, lam = *lambda;
-  memcpy(s->v_trial, s->v, s->next * sizeof(double));
+  memcpy(s->v_trial, s->v, s->ext_count * sizeof(double));
   double cP = 0.0, m0 = 0.0;
-  for (size_t e = 0; e < s->next; e++) {
+  for (size_t e = 0; e < s->ext_count; e++) {
     int k = s->bc->kind[e];
     P[e] = k == LDPMP_DOF_PRESCRIBED ? reference(s, e) : 0.0;
     Fref[e] = k == LDPMP_DOF_FORCE ? reference(s, e) : 0.0;
@@ -115,14 +115,14 @@ static int bordered(ldpmp_solver *s, double t0, double t1, const double *c,
   double rn = 0.0, fs = 0.0, gm = 0.0;
   for (int it = 0;; it++) {
     double r2 = 0.0, f2 = 0.0, m = 0.0;
-    for (size_t r = 0; r < s->nred; r++) {
-      size_t e = (size_t)s->red_ext[r];
+    for (size_t r = 0; r < s->reduced_count; r++) {
+      size_t e = (size_t)s->reduced_ext[r];
       double fe = lam * Fref[e];
       s->R[r] = fe - s->g_trial[e];
       r2 += s->R[r] * s->R[r];
       f2 += fe * fe;
     }
-    for (size_t e = 0; e < s->next; e++) {
+    for (size_t e = 0; e < s->ext_count; e++) {
       if (s->bc->kind[e] == LDPMP_DOF_PRESCRIBED) {
         f2 += s->g_trial[e] * s->g_trial[e];
       }
@@ -167,19 +167,19 @@ static int bordered(ldpmp_solver *s, double t0, double t1, const double *c,
     /* q = dR/dlambda = Fref - K_{free,prescribed} P, from the tangent of
        this evaluation (before factorize() reads it) */
     ldpmp_solver_expand_(s, P, s->u);
-    memset(y, 0, s->ndof * sizeof(double));
+    memset(y, 0, s->dof_count * sizeof(double));
     for (size_t j = 0; j < n; j++) {
       double uj = s->u[j];
       if (uj == 0.0) {
         continue;
       }
       for (int p = cp[j]; p < cp[j + 1]; p++) {
-        y[ri[p]] += s->kfull[p] * uj;
+        y[ri[p]] += s->k_full[p] * uj;
       }
     }
     ldpmp_solver_contract_(s, y, gP);
-    for (size_t r = 0; r < s->nred; r++) {
-      size_t e = (size_t)s->red_ext[r];
+    for (size_t r = 0; r < s->reduced_count; r++) {
+      size_t e = (size_t)s->reduced_ext[r];
       q[r] = Fref[e] - gP[e];
     }
     rc = ldpmp_solver_factorize_(s);
@@ -194,8 +194,8 @@ static int bordered(ldpmp_solver *s, double t0, double t1, const double *c,
       return rc;
     }
     double cR = 0.0, cq = cP;
-    for (size_t r = 0; r < s->nred; r++) {
-      size_t e = (size_t)s->red_ext[r];
+    for (size_t r = 0; r < s->reduced_count; r++) {
+      size_t e = (size_t)s->reduced_ext[r];
       if (c) {
         cR += c[e] * s->du[r];
         cq += c[e] * duq[r];
@@ -208,11 +208,11 @@ static int bordered(ldpmp_solver *s, double t0, double t1, const double *c,
     }
     double dl = (gm - cR) / cq;
     lam += dl;
-    for (size_t r = 0; r < s->nred; r++) {
-      size_t e = (size_t)s->red_ext[r];
+    for (size_t r = 0; r < s->reduced_count; r++) {
+      size_t e = (size_t)s->reduced_ext[r];
       s->v_trial[e] += s->du[r] + dl * duq[r];
     }
-    for (size_t e = 0; e < s->next; e++) {
+    for (size_t e = 0; e < s->ext_count; e++) {
       if (s->bc->kind[e] == LDPMP_DOF_PRESCRIBED) {
         s->v_trial[e] = lam * P[e];
       }
@@ -236,13 +236,13 @@ int ldpmp_solver_solve_indirect(ldpmp_solver *s, double t0, double t1,
   if (rce) {
     return rce;
   }
-  double *P = malloc((3 * s->next + 2 * s->nred + s->ndof + 1) *
+  double *P = malloc((3 * s->ext_count + 2 * s->reduced_count + s->dof_count + 1) *
                      sizeof(double));
   if (!P) {
     return LDPMP_ERROR(LDPMP_ENOMEM, "indirect control: out of memory");
   }
-  double *Fref = P + s->next, *gP = Fref + s->next, *q = gP + s->next,
-         *duq = q + s->nred, *y = duq + s->nred;
+  double *Fref = P + s->ext_count, *gP = Fref + s->ext_count, *q = gP + s->ext_count,
+         *duq = q + s->reduced_count, *y = duq + s->reduced_count;
   int rc = bordered(s, t0, t1, c, m_target, lambda, st, P, Fref, gP, q, duq,
                     y);
   free(P);

@@ -1,7 +1,8 @@
 ## src/solver: build fragment (owned by the module): boundary conditions,
 ## loading history, the solver (reduction, Newton) and the SuiteSparse
 ## adapter, and their tests.
-pkginclude_HEADERS += include/ldpmp/solver.h
+pkginclude_HEADERS += include/ldpmp/solver.h include/ldpmp/linsolve.h \
+	include/ldpmp/bc.h include/ldpmp/loading.h
 libldpmp_la_SOURCES += src/solver/bc.c src/solver/loading.c \
 	src/solver/solver.c src/solver/newton.c src/solver/solver_impl.h \
 	src/solver/linsolve_suitesparse.c src/solver/control_indirect.c

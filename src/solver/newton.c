@@ -16,10 +16,10 @@
 
 /* u = T v */
 static void expand(const ldpmp_solver *s, const double *v, double *u) {
-  for (size_t d = 0; d < s->ndof; d++) {
+  for (size_t d = 0; d < s->dof_count; d++) {
     double x = 0.0;
-    for (size_t a = s->dep_ptr[d]; a < s->dep_ptr[d + 1]; a++) {
-      x += s->dep_coef[a] * v[s->dep_ext[a]];
+    for (size_t a = s->tie_ptr[d]; a < s->tie_ptr[d + 1]; a++) {
+      x += s->tie_coef[a] * v[s->tie_ext[a]];
     }
     u[d] = x;
   }
@@ -27,10 +27,10 @@ static void expand(const ldpmp_solver *s, const double *v, double *u) {
 
 /* g = T^T f */
 static void contract(const ldpmp_solver *s, const double *f, double *g) {
-  memset(g, 0, s->next * sizeof(double));
-  for (size_t d = 0; d < s->ndof; d++) {
-    for (size_t a = s->dep_ptr[d]; a < s->dep_ptr[d + 1]; a++) {
-      g[s->dep_ext[a]] += s->dep_coef[a] * f[d];
+  memset(g, 0, s->ext_count * sizeof(double));
+  for (size_t d = 0; d < s->dof_count; d++) {
+    for (size_t a = s->tie_ptr[d]; a < s->tie_ptr[d + 1]; a++) {
+      g[s->tie_ext[a]] += s->tie_coef[a] * f[d];
     }
   }
 }
@@ -38,7 +38,7 @@ static void contract(const ldpmp_solver *s, const double *f, double *g) {
 static void set_prescribed(const ldpmp_solver *s, double t, double *v,
                            double *fext_scale_time) {
   (void)fext_scale_time;
-  for (size_t e = 0; e < s->next; e++) {
+  for (size_t e = 0; e < s->ext_count; e++) {
     if (s->bc->kind[e] == LDPMP_DOF_PRESCRIBED) {
       int ch = s->bc->channel[e];
       v[e] = ch >= 0 ? s->bc->scale[e] *
@@ -64,7 +64,7 @@ static int eval_residual(ldpmp_solver *s, double t1, double dt,
   ldpmp_lattice_stats ls;
   expand(s, s->v_trial, s->u);
   int rc = ldpmp_lattice_evaluate(s->lat, s->u, dt, tangent, s->f,
-                                  want_k ? s->kfull : NULL, &ls);
+                                  want_k ? s->k_full : NULL, &ls);
   if (acc) {
     acc->facet.advances += ls.facet.advances;
     acc->facet.steps += ls.facet.steps;
@@ -80,14 +80,14 @@ static int eval_residual(ldpmp_solver *s, double t1, double dt,
   }
   contract(s, s->f, s->g_trial);
   double r2 = 0.0, f2 = 0.0;
-  for (size_t r = 0; r < s->nred; r++) {
-    size_t e = (size_t)s->red_ext[r];
+  for (size_t r = 0; r < s->reduced_count; r++) {
+    size_t e = (size_t)s->reduced_ext[r];
     double fe = external_force(s, e, t1);
     s->R[r] = fe - s->g_trial[e];
     r2 += s->R[r] * s->R[r];
     f2 += fe * fe;
   }
-  for (size_t e = 0; e < s->next; e++) {
+  for (size_t e = 0; e < s->ext_count; e++) {
     if (s->bc->kind[e] == LDPMP_DOF_PRESCRIBED) {
       f2 += s->g_trial[e] * s->g_trial[e];
     }
@@ -101,23 +101,23 @@ static int eval_residual(ldpmp_solver *s, double t1, double dt,
 }
 
 static int factorize(ldpmp_solver *s) {
-  memset(s->kred, 0, s->rnnz * sizeof(double));
-  for (size_t q = 0; q < s->nscatter; q++) {
-    s->kred[s->sc_red[q]] += s->sc_coef[q] * s->kfull[s->sc_full[q]];
+  memset(s->k_reduced, 0, s->reduced_nnz * sizeof(double));
+  for (size_t q = 0; q < s->scatter_count; q++) {
+    s->k_reduced[s->scatter_reduced[q]] += s->scatter_coef[q] * s->k_full[s->scatter_full[q]];
   }
   if (s->regularisation == 0.0) {
     double dm = 0.0;
-    for (size_t r = 0; r < s->nred; r++) {
-      dm += fabs(s->kred[s->rdiag[r]]) / (double)s->nred;
+    for (size_t r = 0; r < s->reduced_count; r++) {
+      dm += fabs(s->k_reduced[s->reduced_diag[r]]) / (double)s->reduced_count;
     }
     /* tiny diagonal shift (tangent only): keeps fully separated fragments
        from making the matrix singular; the residual is unchanged */
     s->regularisation = 1e-10 * dm;
   }
-  for (size_t r = 0; r < s->nred; r++) {
-    s->kred[s->rdiag[r]] += s->regularisation;
+  for (size_t r = 0; r < s->reduced_count; r++) {
+    s->k_reduced[s->reduced_diag[r]] += s->regularisation;
   }
-  int rc = ldpmp_linsolve_factor(s->ls, s->kred);
+  int rc = ldpmp_linsolve_factor(s->ls, s->k_reduced);
   if (rc == LDPMP_SUCCESS) {
     s->have_factor = 1;
   }
@@ -135,7 +135,7 @@ int ldpmp_solver_solve(ldpmp_solver *s, double t0, double t1,
   if (rce) {
     return rce;
   }
-  memcpy(s->v_trial, s->v, s->next * sizeof(double));
+  memcpy(s->v_trial, s->v, s->ext_count * sizeof(double));
   set_prescribed(s, t1, s->v_trial, NULL);
   int full = s->opt.newton == LDPMP_NEWTON_FULL;
   int need_k = full || s->opt.newton == LDPMP_NEWTON_MODIFIED ||
@@ -200,7 +200,7 @@ int ldpmp_solver_solve(ldpmp_solver *s, double t0, double t1,
       return rc;
     }
     energy = 0.0;
-    for (size_t r = 0; r < s->nred; r++) {
+    for (size_t r = 0; r < s->reduced_count; r++) {
       energy += s->du[r] * s->R[r];
     }
     energy = fabs(energy);
@@ -208,13 +208,13 @@ int ldpmp_solver_solve(ldpmp_solver *s, double t0, double t1,
       energy0 = energy;
     }
     /* line search on |R| */
-    memcpy(s->v_best, s->v_trial, s->next * sizeof(double));
+    memcpy(s->v_best, s->v_trial, s->ext_count * sizeof(double));
     double alpha = 1.0, r0 = rn;
     prev_rn = rn;
     int next_k = full || s->opt.newton == LDPMP_NEWTON_INITIAL;
     for (int ls = 0; ls < (s->opt.line_search ? 5 : 1); ls++) {
-      for (size_t r = 0; r < s->nred; r++) {
-        size_t e = (size_t)s->red_ext[r];
+      for (size_t r = 0; r < s->reduced_count; r++) {
+        size_t e = (size_t)s->reduced_ext[r];
         s->v_trial[e] = s->v_best[e] + alpha * s->du[r];
       }
       rc = eval_residual(s, t1, dt, tangent, next_k, &rn, &fs, acc);
@@ -237,7 +237,7 @@ int ldpmp_solver_solve(ldpmp_solver *s, double t0, double t1,
       need_k = 1;
     }
     if (alpha < 1.0) {
-      for (size_t r = 0; r < s->nred; r++) {
+      for (size_t r = 0; r < s->reduced_count; r++) {
         s->du[r] *= alpha;
       }
     }
@@ -254,7 +254,7 @@ int ldpmp_solver_solve(ldpmp_solver *s, double t0, double t1,
 void ldpmp_solver_accept(ldpmp_solver *s, double t1) {
   /* external work: trapezoid of generalised forces times increments */
   double dw = 0.0;
-  for (size_t e = 0; e < s->next; e++) {
+  for (size_t e = 0; e < s->ext_count; e++) {
     int k = s->bc->kind[e];
     if (k == LDPMP_DOF_SLAVE) {
       continue;
@@ -263,8 +263,8 @@ void ldpmp_solver_accept(ldpmp_solver *s, double t1) {
   }
   s->external_work += dw;
   s->force_scale_max = fmax(s->force_scale_max, s->force_scale_trial);
-  memcpy(s->v, s->v_trial, s->next * sizeof(double));
-  memcpy(s->g, s->g_trial, s->next * sizeof(double));
+  memcpy(s->v, s->v_trial, s->ext_count * sizeof(double));
+  memcpy(s->g, s->g_trial, s->ext_count * sizeof(double));
   ldpmp_lattice_commit(s->lat, s->u);
   s->time = t1;
 }

@@ -29,22 +29,22 @@ void ldpmp_solver_destroy(ldpmp_solver **ps) {
     return;
   }
   ldpmp_solver *s = *ps;
-  free(s->dep_ptr);
-  free(s->dep_ext);
-  free(s->dep_coef);
-  free(s->red_index);
-  free(s->red_ext);
-  free(s->rcolptr);
-  free(s->rrowind);
-  free(s->sc_full);
-  free(s->sc_red);
-  free(s->sc_coef);
-  free(s->rdiag);
+  free(s->tie_ptr);
+  free(s->tie_ext);
+  free(s->tie_coef);
+  free(s->reduced_index);
+  free(s->reduced_ext);
+  free(s->reduced_colptr);
+  free(s->reduced_rowind);
+  free(s->scatter_full);
+  free(s->scatter_reduced);
+  free(s->scatter_coef);
+  free(s->reduced_diag);
   ldpmp_linsolve_destroy(&s->ls);
   free(s->u);
   free(s->f);
-  free(s->kfull);
-  free(s->kred);
+  free(s->k_full);
+  free(s->k_reduced);
   free(s->R);
   free(s->du);
   free(s->v);
@@ -64,29 +64,29 @@ static int cmp_u64(const void *a, const void *b) {
 static int build_dependencies(ldpmp_solver *s) {
   const ldpmp_bc *bc = s->bc;
   const ldpmp_mesh *M = bc->mesh;
-  size_t nd = s->ndof;
-  s->dep_ptr = malloc((nd + 1) * sizeof(size_t));
-  s->dep_ext = malloc(3 * nd * sizeof(size_t) + 1);
-  s->dep_coef = malloc(3 * nd * sizeof(double) + 1);
-  if (!s->dep_ptr || !s->dep_ext || !s->dep_coef) {
+  size_t nd = s->dof_count;
+  s->tie_ptr = malloc((nd + 1) * sizeof(size_t));
+  s->tie_ext = malloc(3 * nd * sizeof(size_t) + 1);
+  s->tie_coef = malloc(3 * nd * sizeof(double) + 1);
+  if (!s->tie_ptr || !s->tie_ext || !s->tie_coef) {
     return LDPMP_ERROR(LDPMP_ENOMEM, "solver: out of memory");
   }
   size_t q = 0;
   for (size_t d = 0; d < nd; d++) {
-    s->dep_ptr[d] = q;
+    s->tie_ptr[d] = q;
     int p = bc->slave_of[d];
     if (p < 0) {
-      s->dep_ext[q] = d;
-      s->dep_coef[q] = 1.0;
+      s->tie_ext[q] = d;
+      s->tie_coef[q] = 1.0;
       q++;
       continue;
     }
-    const ldpmp_platen *P = &bc->platen[p];
+    const solver_platen *P = &bc->platen[p];
     size_t base = ldpmp_bc_platen_dof(bc, p, 0);
     int c = (int)(d % 6);
     if (c >= 3) {
-      s->dep_ext[q] = base + (size_t)c;
-      s->dep_coef[q] = 1.0;
+      s->tie_ext[q] = base + (size_t)c;
+      s->tie_coef[q] = 1.0;
       q++;
       continue;
     }
@@ -95,30 +95,30 @@ static int build_dependencies(ldpmp_solver *s) {
     double r[3];
     ldpmp_vec3_sub(M->node_x + 3 * (d / 6), P->x, r);
     int c1 = (c + 1) % 3, c2 = (c + 2) % 3;
-    s->dep_ext[q] = base + (size_t)c;
-    s->dep_coef[q++] = 1.0;
-    s->dep_ext[q] = base + 3 + (size_t)c1;
-    s->dep_coef[q++] = r[c2];
-    s->dep_ext[q] = base + 3 + (size_t)c2;
-    s->dep_coef[q++] = -r[c1];
+    s->tie_ext[q] = base + (size_t)c;
+    s->tie_coef[q++] = 1.0;
+    s->tie_ext[q] = base + 3 + (size_t)c1;
+    s->tie_coef[q++] = r[c2];
+    s->tie_ext[q] = base + 3 + (size_t)c2;
+    s->tie_coef[q++] = -r[c1];
   }
-  s->dep_ptr[nd] = q;
+  s->tie_ptr[nd] = q;
   /* reduced numbering; check master DOFs have dependents if free */
-  size_t *dependents = calloc(s->next, sizeof(size_t));
+  size_t *dependents = calloc(s->ext_count, sizeof(size_t));
   if (!dependents) {
     return LDPMP_ERROR(LDPMP_ENOMEM, "solver: out of memory");
   }
   for (size_t p = 0; p < q; p++) {
-    dependents[s->dep_ext[p]]++;
+    dependents[s->tie_ext[p]]++;
   }
-  s->red_index = malloc(s->next * sizeof(long));
-  s->red_ext = malloc(s->next * sizeof(long));
-  if (!s->red_index || !s->red_ext) {
+  s->reduced_index = malloc(s->ext_count * sizeof(long));
+  s->reduced_ext = malloc(s->ext_count * sizeof(long));
+  if (!s->reduced_index || !s->reduced_ext) {
     free(dependents);
     return LDPMP_ERROR(LDPMP_ENOMEM, "solver: out of memory");
   }
-  s->nred = 0;
-  for (size_t e = 0; e < s->next; e++) {
+  s->reduced_count = 0;
+  for (size_t e = 0; e < s->ext_count; e++) {
     int k = bc->kind[e];
     if (k == LDPMP_DOF_FREE || k == LDPMP_DOF_FORCE) {
       if (!dependents[e]) {
@@ -131,10 +131,10 @@ static int build_dependencies(ldpmp_solver *s) {
                            "normal translation only)",
                            p, solver_component_name[c]);
       }
-      s->red_index[e] = (long)s->nred;
-      s->red_ext[s->nred++] = (long)e;
+      s->reduced_index[e] = (long)s->reduced_count;
+      s->reduced_ext[s->reduced_count++] = (long)e;
     } else {
-      s->red_index[e] = -1;
+      s->reduced_index[e] = -1;
     }
   }
   free(dependents);
@@ -150,8 +150,8 @@ static int build_reduced_pattern(ldpmp_solver *s) {
   size_t cnt = 0;
   for (size_t col = 0; col < n; col++) {
     size_t nc = 0;
-    for (size_t a = s->dep_ptr[col]; a < s->dep_ptr[col + 1]; a++) {
-      nc += s->red_index[s->dep_ext[a]] >= 0;
+    for (size_t a = s->tie_ptr[col]; a < s->tie_ptr[col + 1]; a++) {
+      nc += s->reduced_index[s->tie_ext[a]] >= 0;
     }
     if (!nc) {
       continue;
@@ -159,56 +159,56 @@ static int build_reduced_pattern(ldpmp_solver *s) {
     for (int p = cp[col]; p < cp[col + 1]; p++) {
       size_t row = (size_t)ri[p];
       size_t nr = 0;
-      for (size_t a = s->dep_ptr[row]; a < s->dep_ptr[row + 1]; a++) {
-        nr += s->red_index[s->dep_ext[a]] >= 0;
+      for (size_t a = s->tie_ptr[row]; a < s->tie_ptr[row + 1]; a++) {
+        nr += s->reduced_index[s->tie_ext[a]] >= 0;
       }
       cnt += nr * nc;
     }
   }
-  uint64_t *key = malloc((cnt + s->nred + 1) * sizeof(uint64_t));
-  s->sc_full = malloc((cnt + 1) * sizeof(size_t));
-  s->sc_red = malloc((cnt + 1) * sizeof(size_t));
-  s->sc_coef = malloc((cnt + 1) * sizeof(double));
-  if (!key || !s->sc_full || !s->sc_red || !s->sc_coef) {
+  uint64_t *key = malloc((cnt + s->reduced_count + 1) * sizeof(uint64_t));
+  s->scatter_full = malloc((cnt + 1) * sizeof(size_t));
+  s->scatter_reduced = malloc((cnt + 1) * sizeof(size_t));
+  s->scatter_coef = malloc((cnt + 1) * sizeof(double));
+  if (!key || !s->scatter_full || !s->scatter_reduced || !s->scatter_coef) {
     free(key);
     return LDPMP_ERROR(LDPMP_ENOMEM, "solver: out of memory (%zu scatter)",
                        cnt);
   }
   size_t m = 0;
-  uint64_t NR = (uint64_t)s->nred;
+  uint64_t NR = (uint64_t)s->reduced_count;
   for (size_t col = 0; col < n; col++) {
     for (int p = cp[col]; p < cp[col + 1]; p++) {
       size_t row = (size_t)ri[p];
-      for (size_t a = s->dep_ptr[col]; a < s->dep_ptr[col + 1]; a++) {
-        long rc = s->red_index[s->dep_ext[a]];
+      for (size_t a = s->tie_ptr[col]; a < s->tie_ptr[col + 1]; a++) {
+        long rc = s->reduced_index[s->tie_ext[a]];
         if (rc < 0) {
           continue;
         }
-        for (size_t b = s->dep_ptr[row]; b < s->dep_ptr[row + 1]; b++) {
-          long rr = s->red_index[s->dep_ext[b]];
+        for (size_t b = s->tie_ptr[row]; b < s->tie_ptr[row + 1]; b++) {
+          long rr = s->reduced_index[s->tie_ext[b]];
           if (rr < 0) {
             continue;
           }
-          s->sc_full[m] = (size_t)p;
-          s->sc_coef[m] = s->dep_coef[a] * s->dep_coef[b];
+          s->scatter_full[m] = (size_t)p;
+          s->scatter_coef[m] = s->tie_coef[a] * s->tie_coef[b];
           key[m] = (uint64_t)rc * NR + (uint64_t)rr;
           m++;
         }
       }
     }
   }
-  s->nscatter = m;
+  s->scatter_count = m;
   /* unique sorted keys (+ diagonal) -> CSC */
-  uint64_t *uk = malloc((m + s->nred + 1) * sizeof(uint64_t));
+  uint64_t *uk = malloc((m + s->reduced_count + 1) * sizeof(uint64_t));
   if (!uk) {
     free(key);
     return LDPMP_ERROR(LDPMP_ENOMEM, "solver: out of memory");
   }
   memcpy(uk, key, m * sizeof(uint64_t));
-  for (size_t r = 0; r < s->nred; r++) {
+  for (size_t r = 0; r < s->reduced_count; r++) {
     uk[m + r] = (uint64_t)r * NR + (uint64_t)r;
   }
-  size_t tot = m + s->nred;
+  size_t tot = m + s->reduced_count;
   qsort(uk, tot, sizeof(uint64_t), cmp_u64);
   size_t u = 0;
   for (size_t q = 0; q < tot; q++) {
@@ -216,25 +216,25 @@ static int build_reduced_pattern(ldpmp_solver *s) {
       uk[u++] = uk[q];
     }
   }
-  s->rnnz = u;
-  s->rcolptr = calloc(s->nred + 1, sizeof(int));
-  s->rrowind = malloc((u + 1) * sizeof(int));
-  s->rdiag = malloc((s->nred + 1) * sizeof(int));
-  if (!s->rcolptr || !s->rrowind || !s->rdiag || u > 2147483647u) {
+  s->reduced_nnz = u;
+  s->reduced_colptr = calloc(s->reduced_count + 1, sizeof(int));
+  s->reduced_rowind = malloc((u + 1) * sizeof(int));
+  s->reduced_diag = malloc((s->reduced_count + 1) * sizeof(int));
+  if (!s->reduced_colptr || !s->reduced_rowind || !s->reduced_diag || u > 2147483647u) {
     free(key);
     free(uk);
     return LDPMP_ERROR(LDPMP_ENOMEM, "solver: out of memory (reduced CSC)");
   }
   for (size_t q = 0; q < u; q++) {
     size_t col = (size_t)(uk[q] / NR);
-    s->rrowind[q] = (int)(uk[q] % NR);
-    s->rcolptr[col + 1]++;
-    if ((size_t)s->rrowind[q] == col) {
-      s->rdiag[col] = (int)q;
+    s->reduced_rowind[q] = (int)(uk[q] % NR);
+    s->reduced_colptr[col + 1]++;
+    if ((size_t)s->reduced_rowind[q] == col) {
+      s->reduced_diag[col] = (int)q;
     }
   }
-  for (size_t c = 0; c < s->nred; c++) {
-    s->rcolptr[c + 1] += s->rcolptr[c];
+  for (size_t c = 0; c < s->reduced_count; c++) {
+    s->reduced_colptr[c + 1] += s->reduced_colptr[c];
   }
   /* map keys to positions by binary search in the unique list */
   for (size_t q = 0; q < m; q++) {
@@ -247,7 +247,7 @@ static int build_reduced_pattern(ldpmp_solver *s) {
         hi = mid;
       }
     }
-    s->sc_red[q] = lo;
+    s->scatter_reduced[q] = lo;
   }
   free(key);
   free(uk);
@@ -281,8 +281,8 @@ int ldpmp_solver_create(ldpmp_lattice *lat, const ldpmp_bc *bc,
   } else {
     ldpmp_solver_options_defaults(&s->opt);
   }
-  s->ndof = ldpmp_lattice_dof_count(lat);
-  s->next = ldpmp_bc_ext_count(bc);
+  s->dof_count = ldpmp_lattice_dof_count(lat);
+  s->ext_count = ldpmp_bc_ext_count(bc);
   if ((rc = build_dependencies(s)) != 0 ||
       (rc = build_reduced_pattern(s)) != 0) {
     goto fail;
@@ -294,23 +294,23 @@ int ldpmp_solver_create(ldpmp_lattice *lat, const ldpmp_bc *bc,
     ldpmp_lattice_pattern(lat, &n, &cp, NULL);
     nnz = (size_t)cp[n];
   }
-  s->u = calloc(s->ndof + 1, sizeof(double));
-  s->f = calloc(s->ndof + 1, sizeof(double));
-  s->kfull = calloc(nnz + 1, sizeof(double));
-  s->kred = calloc(s->rnnz + 1, sizeof(double));
-  s->R = calloc(s->nred + 1, sizeof(double));
-  s->du = calloc(s->nred + 1, sizeof(double));
-  s->v = calloc(s->next + 1, sizeof(double));
-  s->v_trial = calloc(s->next + 1, sizeof(double));
-  s->v_best = calloc(s->next + 1, sizeof(double));
-  s->g = calloc(s->next + 1, sizeof(double));
-  s->g_trial = calloc(s->next + 1, sizeof(double));
-  if (!s->u || !s->f || !s->kfull || !s->kred || !s->R || !s->du || !s->v ||
+  s->u = calloc(s->dof_count + 1, sizeof(double));
+  s->f = calloc(s->dof_count + 1, sizeof(double));
+  s->k_full = calloc(nnz + 1, sizeof(double));
+  s->k_reduced = calloc(s->reduced_nnz + 1, sizeof(double));
+  s->R = calloc(s->reduced_count + 1, sizeof(double));
+  s->du = calloc(s->reduced_count + 1, sizeof(double));
+  s->v = calloc(s->ext_count + 1, sizeof(double));
+  s->v_trial = calloc(s->ext_count + 1, sizeof(double));
+  s->v_best = calloc(s->ext_count + 1, sizeof(double));
+  s->g = calloc(s->ext_count + 1, sizeof(double));
+  s->g_trial = calloc(s->ext_count + 1, sizeof(double));
+  if (!s->u || !s->f || !s->k_full || !s->k_reduced || !s->R || !s->du || !s->v ||
       !s->v_trial || !s->v_best || !s->g || !s->g_trial) {
     rc = LDPMP_ERROR(LDPMP_ENOMEM, "solver: out of memory");
     goto fail;
   }
-  rc = ldpmp_linsolve_create(s->opt.linear, s->nred, s->rcolptr, s->rrowind,
+  rc = ldpmp_linsolve_create(s->opt.linear, s->reduced_count, s->reduced_colptr, s->reduced_rowind,
                              &s->ls);
   if (rc) {
     goto fail;
@@ -326,9 +326,9 @@ int ldpmp_solver_create(ldpmp_lattice *lat, const ldpmp_bc *bc,
                        : 1e-10 * ldpmp_lattice_material(lat)->E * lmean * lmean;
   ldpmp_log_info("solver: %zu nodes, %zu facets, %zu unknowns, reduced "
                  "matrix %zu nonzeros, linear solver %s, Newton %s",
-                 M->node_count, M->facet_count, s->nred, s->rnnz,
+                 M->node_count, M->facet_count, s->reduced_count, s->reduced_nnz,
                  s->opt.linear != LDPMP_LINEAR_AUTO ? ldpmp_linear_name(s->opt.linear)
-                 : s->nred < 20000 ? "auto (cholmod while the tangent is SPD, then klu)"
+                 : s->reduced_count < 20000 ? "auto (cholmod while the tangent is SPD, then klu)"
                                    : "auto (cholmod while the tangent is SPD, then umfpack)",
                  s->opt.newton == LDPMP_NEWTON_FULL       ? "full"
                  : s->opt.newton == LDPMP_NEWTON_MODIFIED ? "modified"
@@ -372,10 +372,10 @@ const ldpmp_solver_options *ldpmp_solver_get_options(const ldpmp_solver *s) {
 void ldpmp_solver_sizes(const ldpmp_solver *s, size_t *dofs,
                         size_t *ext_dofs) {
   if (dofs) {
-    *dofs = s->ndof;
+    *dofs = s->dof_count;
   }
   if (ext_dofs) {
-    *ext_dofs = s->next;
+    *ext_dofs = s->ext_count;
   }
 }
 const double *ldpmp_solver_ext_values(const ldpmp_solver *s) { return s->v; }
@@ -390,19 +390,19 @@ void ldpmp_solver_linear_stats(const ldpmp_solver *s,
 void ldpmp_solver_reduced_size(const ldpmp_solver *s, size_t *n,
                                size_t *nnz) {
   if (n) {
-    *n = s->nred;
+    *n = s->reduced_count;
   }
   if (nnz) {
-    *nnz = s->rnnz;
+    *nnz = s->reduced_nnz;
   }
 }
 
 /* Checkpoint state, packed: time, external work, regularisation, largest
-   force scale (doubles), the active linear solver (int32), then v, g (next
-   doubles each) and u (ndof doubles). */
+   force scale (doubles), the active linear solver (int32), then v, g (ext_count
+   doubles each) and u (dof_count doubles). */
 size_t ldpmp_solver_state_bytes(const ldpmp_solver *s) {
   return 4 * sizeof(double) + sizeof(int32_t) +
-         (2 * s->next + s->ndof) * sizeof(double);
+         (2 * s->ext_count + s->dof_count) * sizeof(double);
 }
 
 void ldpmp_solver_state_save(const ldpmp_solver *s, void *buf) {
@@ -416,11 +416,11 @@ void ldpmp_solver_state_save(const ldpmp_solver *s, void *buf) {
   p += sizeof head;
   memcpy(p, &active, sizeof active);
   p += sizeof active;
-  memcpy(p, s->v, s->next * sizeof(double));
-  p += s->next * sizeof(double);
-  memcpy(p, s->g, s->next * sizeof(double));
-  p += s->next * sizeof(double);
-  memcpy(p, s->u, s->ndof * sizeof(double));
+  memcpy(p, s->v, s->ext_count * sizeof(double));
+  p += s->ext_count * sizeof(double);
+  memcpy(p, s->g, s->ext_count * sizeof(double));
+  p += s->ext_count * sizeof(double);
+  memcpy(p, s->u, s->dof_count * sizeof(double));
 }
 
 void ldpmp_solver_state_load(ldpmp_solver *s, const void *buf) {
@@ -431,11 +431,11 @@ void ldpmp_solver_state_load(ldpmp_solver *s, const void *buf) {
   p += sizeof head;
   memcpy(&active, p, sizeof active);
   p += sizeof active;
-  memcpy(s->v, p, s->next * sizeof(double));
-  p += s->next * sizeof(double);
-  memcpy(s->g, p, s->next * sizeof(double));
-  p += s->next * sizeof(double);
-  memcpy(s->u, p, s->ndof * sizeof(double));
+  memcpy(s->v, p, s->ext_count * sizeof(double));
+  p += s->ext_count * sizeof(double);
+  memcpy(s->g, p, s->ext_count * sizeof(double));
+  p += s->ext_count * sizeof(double);
+  memcpy(s->u, p, s->dof_count * sizeof(double));
   s->time = head[0];
   s->external_work = head[1];
   s->regularisation = head[2];

@@ -1,4 +1,4 @@
-/* Private: solver internals shared by solver.c and io/checkpoint.c. */
+/* Private: solver internals shared by bc.c, solver.c and newton.c. */
 #ifndef LDPMP_SOLVER_IMPL_H
 #define LDPMP_SOLVER_IMPL_H
 
@@ -15,13 +15,13 @@ typedef struct {
   int normal_axis;
   size_t *nodes;
   size_t count;
-} ldpmp_platen;
+} solver_platen;
 
 struct ldpmp_bc {
   const ldpmp_mesh *mesh;
   size_t node_count;
   size_t platen_count, platen_cap;
-  ldpmp_platen *platen;
+  solver_platen *platen;
   size_t ext_cap;
   int *kind;      /* per extended DOF */
   int *channel;   /* per extended DOF, -1: none */
@@ -34,19 +34,24 @@ struct ldpmp_solver {
   const ldpmp_bc *bc;
   const ldpmp_loading *ld;
   ldpmp_solver_options opt;
-  size_t ndof, next, nred;
-  /* node DOF -> extended DOFs */
-  size_t *dep_ptr, *dep_ext;
-  double *dep_coef;
-  long *red_index; /* per extended DOF, -1 if prescribed/slave */
-  long *red_ext;   /* reduced -> extended */
-  /* reduced pattern and scatter from the full pattern */
-  int *rcolptr, *rrowind;
-  size_t rnnz;
-  size_t nscatter;
-  size_t *sc_full, *sc_red;
-  double *sc_coef;
-  int *rdiag; /* position of each diagonal entry */
+  size_t dof_count;     /* node DOFs (6 per node) */
+  size_t ext_count;     /* extended DOFs: node DOFs, then platen masters */
+  size_t reduced_count; /* unknowns: FREE and FORCE extended DOFs */
+  /* ties: node DOF d = sum over a in [tie_ptr[d], tie_ptr[d+1]) of
+     tie_coef[a] * extended DOF tie_ext[a] (u = T v) */
+  size_t *tie_ptr, *tie_ext;
+  double *tie_coef;
+  long *reduced_index; /* per extended DOF: its unknown, -1 if prescribed
+                          or slave */
+  long *reduced_ext;   /* per unknown: its extended DOF */
+  /* reduced CSC pattern (T^T K T), and the scatter that builds its values:
+     k_reduced[scatter_reduced[q]] += scatter_coef[q] k_full[scatter_full[q]] */
+  int *reduced_colptr, *reduced_rowind;
+  size_t reduced_nnz;
+  size_t scatter_count;
+  size_t *scatter_full, *scatter_reduced;
+  double *scatter_coef;
+  int *reduced_diag; /* position of each diagonal entry */
   double regularisation;
   /* largest force scale of a converged step: the residual tolerance is
    * relative to it, so that it does not shrink to nothing as a specimen
@@ -55,7 +60,10 @@ struct ldpmp_solver {
   ldpmp_linsolve *ls;
   int have_factor;
   /* vectors */
-  double *u, *f, *kfull, *kred, *R, *du;
+  double *u, *f;     /* node DOFs and internal forces (full) */
+  double *k_full;    /* tangent values in the lattice pattern */
+  double *k_reduced; /* reduced tangent values */
+  double *R, *du;    /* reduced residual and Newton increment */
   double *v, *v_trial, *v_best; /* extended values committed / trial */
   double *g, *g_trial;          /* generalised forces */
   double force_floor;
@@ -65,7 +73,7 @@ struct ldpmp_solver {
 };
 
 /* solver.c: u = T v, g = T^T f and the factorisation of the reduced
-   tangent assembled from s->kfull (for src/solver/control_*.c) */
+   tangent assembled from s->k_full (for src/solver/control_*.c) */
 void ldpmp_solver_expand_(const ldpmp_solver *s, const double *v, double *u);
 void ldpmp_solver_contract_(const ldpmp_solver *s, const double *f, double *g);
 int ldpmp_solver_factorize_(ldpmp_solver *s);
