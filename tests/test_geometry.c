@@ -539,23 +539,23 @@ int main(void) {
     ldpmp_particles_options b = o;
     b.d_min = b.d_max;
     rc = ldpmp_geometry_validate(&box, &b, &bad);
-    tap_ok(rc == LDPMP_EINVAL && bad && !strcmp(bad, "particles.d_min"),
+    tap_ok(rc == LDPMP_EINVAL && bad && !strcmp(bad, "d_min"),
            "validate: d_min >= d_max -> %s (%s)", bad ? bad : "?",
            ldpmp_error_message());
     b = o;
     b.volume_fraction = 0.75;
     rc = ldpmp_geometry_validate(&box, &b, &bad);
     tap_ok(rc == LDPMP_EINVAL && bad &&
-               !strcmp(bad, "particles.volume_fraction"),
+               !strcmp(bad, "volume_fraction"),
            "validate: fraction 0.75 -> %s", bad ? bad : "?");
     ldpmp_specimen tiny = {LDPMP_SPECIMEN_BOX, {0.03, 0.004, 0.03}, 0, 0};
     rc = ldpmp_geometry_validate(&tiny, &o, &bad);
-    tap_ok(rc == LDPMP_EINVAL && bad && !strcmp(bad, "specimen.size"),
+    tap_ok(rc == LDPMP_EINVAL && bad && !strcmp(bad, "size"),
            "validate: specimen thinner than d_max -> %s", bad ? bad : "?");
     ldpmp_specimen deep = nb;
     deep.notch_depth = 0.018;
     rc = ldpmp_geometry_validate(&deep, &o, &bad);
-    tap_ok(rc == LDPMP_EINVAL && bad && !strcmp(bad, "specimen.notch_depth"),
+    tap_ok(rc == LDPMP_EINVAL && bad && !strcmp(bad, "notch_depth"),
            "validate: notch as deep as the beam -> %s", bad ? bad : "?");
     /* unreachable fraction: clear error with the achieved fraction */
     b = o;

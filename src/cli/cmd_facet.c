@@ -92,7 +92,7 @@ static void usage(FILE *f) {
           "Options:\n"
           "  --integrator explicit|cvode  facet integrator (solver.facet_integrator)\n"
           "  --dt S                       time step (solver.dt)\n"
-          "  --rtol X, --atol PA          CVODE tolerances (solver.rtol/atol)\n"
+          "  --rtol X, --atol PA          CVODE tolerances (solver.facet_rtol/_atol)\n"
           "  -o, --output FILE.csv        CSV output (output.csv)\n"
           "  --plot                       also plot stresses against time and\n"
           "                               strain (output.plot; PNGs beside the CSV)\n"

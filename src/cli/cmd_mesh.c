@@ -21,8 +21,10 @@
 #include "ldpmp/vtk.h"
 
 static const ldpmp_key output_keys[] = {
-    {.name = "dir", .type = LDPMP_KEY_STRING, .def = "vtk_out",
-     .doc = "parent output folder (files go to DIR/<name>/)"},
+    {.name = "directory", .type = LDPMP_KEY_STRING, .def = "vtk_out",
+     .doc = "parent output folder (files go to DIRECTORY/<name>/)"},
+    {.name = "dir", .type = LDPMP_KEY_STRING,
+     .doc = "deprecated name of output.directory (accepted with a warning)"},
     {.name = "name", .type = LDPMP_KEY_STRING,
      .doc = "output name (default: the input file name without extension)"},
     {.name = "plot", .type = LDPMP_KEY_BOOL, .def = "true",
@@ -53,7 +55,7 @@ static void usage(FILE *f) {
           "used, and the files go to output.directory/<output.name>.\n"
           "\n"
           "Options:\n"
-          "  -o, --output DIR   parent output folder (output.dir, default "
+          "  -o, --output DIR   parent output folder (output.directory, default "
           "vtk_out)\n"
           "  -n, --name NAME    output name (output.name, default: FILE's "
           "base name)\n"
@@ -324,11 +326,23 @@ int ldpmp_cmd_mesh(int argc, char **argv) {
     ldpmp_input_destroy(&in);
     return LDPMP_EXIT_USAGE;
   }
-  snprintf(dir, sizeof dir, "%s/%s",
-           opt_out ? opt_out
-                   : ldpmp_input_string(in, run_file ? "output.directory"
-                                                     : "output.dir"),
-           name);
+  /* output.directory in a mesh file as in a run file; output.dir is its
+     deprecated name in a mesh file */
+  const char *parent = ldpmp_input_string(in, "output.directory");
+  if (!run_file && ldpmp_input_has(in, "output.dir")) {
+    if (ldpmp_input_has(in, "output.directory")) {
+      ldpmp_input_error(in, "output.dir",
+                        "give output.directory only (output.dir is its "
+                        "deprecated name)");
+      ldpmp_cli_report_error();
+      ldpmp_input_destroy(&in);
+      return LDPMP_EXIT_USAGE;
+    }
+    ldpmp_log_warn("%s:%d: output.dir is deprecated, use output.directory",
+                   ldpmp_input_filename(in), ldpmp_input_line(in, "output.dir"));
+    parent = ldpmp_input_string(in, "output.dir");
+  }
+  snprintf(dir, sizeof dir, "%s/%s", opt_out ? opt_out : parent, name);
   int plot = !no_plot && ldpmp_input_bool(in, "output.plot");
 
   ldpmp_log_info("ldpmp mesh: generating %s (seed %llu)", file,

@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "cli/input_geometry.h"
+#include "cli/input_enum.h"
 
 static const ldpmp_key sieve_keys[] = {
     {.name = "diameter", .type = LDPMP_KEY_REAL_ARRAY, .unit = "m",
@@ -102,10 +103,12 @@ int ldpmp_cli_read_geometry(const ldpmp_input *in, ldpmp_specimen *spec,
                             ldpmp_particles_options *o) {
   memset(spec, 0, sizeof *spec);
   ldpmp_particles_options_defaults(o);
-  int shape = ldpmp_input_enum(in, "specimen.shape");
-  spec->shape = shape == 1   ? LDPMP_SPECIMEN_CYLINDER
-                : shape == 2 ? LDPMP_SPECIMEN_NOTCHED
-                             : LDPMP_SPECIMEN_BOX;
+  static const ldpmp_cli_enum shapes[] = {
+      {"box", LDPMP_SPECIMEN_BOX},
+      {"cylinder", LDPMP_SPECIMEN_CYLINDER},
+      {"notched", LDPMP_SPECIMEN_NOTCHED},
+      {NULL, LDPMP_SPECIMEN_BOX}};
+  spec->shape = ldpmp_cli_enum_value(in, "specimen.shape", shapes);
   if (spec->shape == LDPMP_SPECIMEN_CYLINDER) {
     if (ldpmp_input_has(in, "specimen.size")) {
       return ldpmp_input_error(in, "specimen.size",
@@ -162,9 +165,10 @@ int ldpmp_cli_read_geometry(const ldpmp_input *in, ldpmp_specimen *spec,
   }
   o->d_min = ldpmp_input_real(in, "particles.d_min");
   o->d_max = ldpmp_input_real(in, "particles.d_max");
-  o->psd = ldpmp_input_enum(in, "particles.distribution") == 1
-               ? LDPMP_PSD_SIEVE
-               : LDPMP_PSD_FULLER;
+  static const ldpmp_cli_enum psd[] = {{"fuller", LDPMP_PSD_FULLER},
+                                       {"sieve", LDPMP_PSD_SIEVE},
+                                       {NULL, LDPMP_PSD_FULLER}};
+  o->psd = ldpmp_cli_enum_value(in, "particles.distribution", psd);
   o->fuller_exponent = ldpmp_input_real(in, "particles.fuller_exponent");
   if (o->psd == LDPMP_PSD_SIEVE) {
     size_t nd = ldpmp_input_count(in, "particles.sieve.diameter");
@@ -213,7 +217,29 @@ int ldpmp_cli_read_geometry(const ldpmp_input *in, ldpmp_specimen *spec,
   if (ldpmp_geometry_validate(spec, o, &bad) != LDPMP_SUCCESS) {
     char msg[512];
     snprintf(msg, sizeof msg, "%s", ldpmp_error_message());
-    const char *key = bad ? bad : "specimen";
+    /* the member of ldpmp_specimen / ldpmp_particles_options named by the
+       library, as the input key it was read from */
+    static const char *const member_key[][2] = {
+        {"d_min", "particles.d_min"},
+        {"psd", "particles.distribution"},
+        {"fuller_exponent", "particles.fuller_exponent"},
+        {"max_attempts", "particles.max_attempts"},
+        {"min_gap", "particles.min_gap"},
+        {"sieve_diameter", "particles.sieve.diameter"},
+        {"sieve_passing", "particles.sieve.passing"},
+        {"surface_spacing", "particles.surface_spacing"},
+        {"volume_fraction", "particles.volume_fraction"},
+        {"notch_depth", "specimen.notch_depth"},
+        {"notch_width", "specimen.notch_width"},
+        {"shape", "specimen.shape"},
+        {"size", "specimen.size"}};
+    const char *key = "specimen";
+    for (size_t k = 0; bad && k < sizeof member_key / sizeof member_key[0];
+         k++) {
+      if (strcmp(bad, member_key[k][0]) == 0) {
+        key = member_key[k][1];
+      }
+    }
     if (spec->shape == LDPMP_SPECIMEN_CYLINDER &&
         strcmp(key, "specimen.size") == 0) {
       key = spec->size[2] < spec->size[0] ? "specimen.height"

@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "cli/input_material.h"
+#include "cli/input_enum.h"
 #include "ldpmp/core.h"
 
 static const ldpmp_key chain_unit_keys[] = {
@@ -243,9 +244,11 @@ int ldpmp_cli_read_material(const ldpmp_input *in, const char *prefix,
   size_t i, n;
   int rc;
   ldpmp_material_defaults(m);
-  m->split = ldpmp_input_enum(in, join(p, sizeof p, prefix, "split")) == 1
-                 ? LDPMP_SPLIT_CLASSICAL
-                 : LDPMP_SPLIT_VD;
+  static const ldpmp_cli_enum split[] = {{"vd", LDPMP_SPLIT_VD},
+                                         {"classical", LDPMP_SPLIT_CLASSICAL},
+                                         {NULL, LDPMP_SPLIT_VD}};
+  m->split = ldpmp_cli_enum_value(in, join(p, sizeof p, prefix, "split"),
+                                  split);
   m->E = ldpmp_input_real(in, join(p, sizeof p, prefix, "E"));
   m->nu = ldpmp_input_real(in, join(p, sizeof p, prefix, "nu"));
   m->alpha_classical = ldpmp_input_real(in, join(p, sizeof p, prefix, "alpha"));
@@ -289,9 +292,12 @@ int ldpmp_cli_read_material(const ldpmp_input *in, const char *prefix,
     LDPMP_CHECK(need(in, q, "G_fs", "shear fracture energy, J/m^2", &m->G_fs));
     LDPMP_CHECK(need(in, q, "mu0", "friction coefficient", &m->mu0));
     m->n_t = ldpmp_input_real(in, join(p, sizeof p, q, "n_t"));
-    m->friction = ldpmp_input_enum(in, join(p, sizeof p, q, "friction")) == 1
-                      ? LDPMP_FRICTION_LINEAR
-                      : LDPMP_FRICTION_EXPONENTIAL;
+    static const ldpmp_cli_enum friction[] = {
+        {"exponential", LDPMP_FRICTION_EXPONENTIAL},
+        {"linear", LDPMP_FRICTION_LINEAR},
+        {NULL, LDPMP_FRICTION_EXPONENTIAL}};
+    m->friction = ldpmp_cli_enum_value(in, join(p, sizeof p, q, "friction"),
+                                       friction);
   }
   join(q, sizeof q, prefix, "compaction");
   if (ldpmp_input_has(in, q)) {
@@ -383,11 +389,31 @@ int ldpmp_cli_read_integrator(const ldpmp_input *in, const char *prefix,
                               ldpmp_integrator_options *opt) {
   char p[256];
   ldpmp_integrator_options_defaults(opt);
-  *kind = ldpmp_input_enum(in, join(p, sizeof p, prefix, "facet_integrator")) == 1
-              ? LDPMP_INTEGRATOR_CVODE
-              : LDPMP_INTEGRATOR_EXPLICIT;
-  opt->rtol = ldpmp_input_real(in, join(p, sizeof p, prefix, "rtol"));
-  opt->atol = ldpmp_input_real(in, join(p, sizeof p, prefix, "atol"));
+  static const ldpmp_cli_enum integrator[] = {
+      {"explicit", LDPMP_INTEGRATOR_EXPLICIT},
+      {"cvode", LDPMP_INTEGRATOR_CVODE},
+      {NULL, LDPMP_INTEGRATOR_EXPLICIT}};
+  *kind = (ldpmp_integrator_kind)ldpmp_cli_enum_value(
+      in, join(p, sizeof p, prefix, "facet_integrator"), integrator);
+  /* facet_rtol, facet_atol as in ldpmp run; rtol, atol their old names */
+  static const char *const names[2][2] = {{"facet_rtol", "rtol"},
+                                          {"facet_atol", "atol"}};
+  double *dst[2] = {&opt->rtol, &opt->atol};
+  for (int k = 0; k < 2; k++) {
+    char q[256];
+    join(p, sizeof p, prefix, names[k][0]);
+    join(q, sizeof q, prefix, names[k][1]);
+    *dst[k] = ldpmp_input_real(in, p);
+    if (ldpmp_input_has(in, q)) {
+      if (ldpmp_input_has(in, p)) {
+        return ldpmp_input_error(in, q, "give %s only (%s is its deprecated "
+                                        "name)", p, q);
+      }
+      ldpmp_log_warn("%s:%d: %s is deprecated, use %s",
+                     ldpmp_input_filename(in), ldpmp_input_line(in, q), q, p);
+      *dst[k] = ldpmp_input_real(in, q);
+    }
+  }
   opt->overstress_time =
       ldpmp_input_real(in, join(p, sizeof p, prefix, "overstress_time"));
   return LDPMP_SUCCESS;

@@ -8,7 +8,8 @@
 
 /** Children of the top-level `material` group. */
 extern const ldpmp_key ldpmp_schema_material[];
-/** Facet-integrator keys for a `solver` group: facet_integrator, rtol, atol,
+/** Facet-integrator keys for a `solver` group: facet_integrator,
+ *  facet_rtol, facet_atol (rtol, atol: their deprecated names),
  *  overstress_time
  *  (append to a solver schema or use via LDPMP_SCHEMA_INTEGRATOR_KEYS). */
 extern const ldpmp_key ldpmp_schema_integrator[];
@@ -18,11 +19,18 @@ extern const ldpmp_key ldpmp_schema_integrator[];
    .doc = "facet integrator: the paper's explicit exponential scheme "        \
           "(Eqs. 13-17) or CVODE (BDF, adaptive)",                            \
    .def = "explicit", .choices = "explicit|cvode"},                           \
-  {.name = "rtol", .type = LDPMP_KEY_REAL, .unit = "1",                       \
+  {.name = "facet_rtol", .type = LDPMP_KEY_REAL, .unit = "1",                 \
    .doc = "CVODE relative tolerance", .def = "1e-6", .range = "(0, 0.1]"},    \
-  {.name = "atol", .type = LDPMP_KEY_REAL, .unit = "Pa",                      \
+  {.name = "facet_atol", .type = LDPMP_KEY_REAL, .unit = "Pa",                \
    .doc = "CVODE absolute tolerance on Maxwell-unit stresses",                \
    .def = "1e-3", .range = "(0, inf)"},                                      \
+  {.name = "rtol", .type = LDPMP_KEY_REAL, .unit = "1",                       \
+   .doc = "deprecated name of facet_rtol (accepted with a warning; in "       \
+          "ldpmp run solver.rtol is the Newton tolerance)",                   \
+   .range = "(0, 0.1]"},                                                      \
+  {.name = "atol", .type = LDPMP_KEY_REAL, .unit = "Pa",                      \
+   .doc = "deprecated name of facet_atol (accepted with a warning)",          \
+   .range = "(0, inf)"},                                                      \
   {.name = "overstress_time", .type = LDPMP_KEY_REAL, .unit = "s",           \
    .doc = "cvode only: > 0 integrates damage as the overstress ODE "          \
           "dd/dt = <phi>/overstress_time (rate-independent as it -> 0); 0: "  \

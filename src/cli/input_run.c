@@ -8,6 +8,7 @@
 
 #include "cli/input_environment.h"
 #include "cli/input_geometry.h"
+#include "cli/input_enum.h"
 #include "cli/input_material.h"
 #include "cli/input_run.h"
 
@@ -189,6 +190,11 @@ const ldpmp_key ldpmp_schema_run_solver[] = {
      .range = "(0, 1)", .doc = "CVODE relative tolerance"},
     {.name = "facet_atol", .type = LDPMP_KEY_REAL, .unit = "Pa", .def = "1e-3",
      .range = "(0, inf)", .doc = "CVODE absolute tolerance"},
+    {.name = "overstress_time", .type = LDPMP_KEY_REAL, .unit = "s",
+     .doc = "cvode only: > 0 integrates damage as the overstress ODE "
+            "dd/dt = <phi>/overstress_time (rate-independent as it -> 0); 0: "
+            "the rate-independent return at step ends (as in ldpmp facet)",
+     .def = "0", .range = "[0, inf)"},
     {.name = "volumetric_strain", .type = LDPMP_KEY_ENUM,
      .choices = "tet|volume|cell", .def = "tet",
      .doc = "eps_V: tet = Eq. 4 per tetrahedron; volume = linearised volume "
@@ -281,7 +287,9 @@ int ldpmp_cli_read_run(const ldpmp_input *in, ldpmp_run_config *cfg) {
       ld->channel_value[c][s] = ldpmp_input_real(in, q);
     }
     snprintf(p, sizeof p, "loading.channels.[%zu].control", c);
-    ld->channel_force[c] = ldpmp_input_enum(in, p) == 1;
+    static const ldpmp_cli_enum control[] = {
+        {"displacement", 0}, {"force", 1}, {NULL, 0}};
+    ld->channel_force[c] = ldpmp_cli_enum_value(in, p, control);
     snprintf(p, sizeof p, "loading.channels.[%zu].platen", c);
     snprintf(cfg->channel_platen[c], sizeof cfg->channel_platen[c], "%s",
              ldpmp_input_string(in, p));
@@ -368,8 +376,31 @@ int ldpmp_cli_read_run(const ldpmp_input *in, ldpmp_run_config *cfg) {
     }
   }
   ldpmp_solver_options *so = &cfg->solver;
-  so->linear = (ldpmp_linear_kind)ldpmp_input_enum(in, "solver.linear");
-  so->newton = (ldpmp_newton_kind)ldpmp_input_enum(in, "solver.newton");
+  static const ldpmp_cli_enum linear[] = {{"auto", LDPMP_LINEAR_AUTO},
+                                          {"klu", LDPMP_LINEAR_KLU},
+                                          {"cholmod", LDPMP_LINEAR_CHOLMOD},
+                                          {"umfpack", LDPMP_LINEAR_UMFPACK},
+                                          {NULL, LDPMP_LINEAR_AUTO}};
+  static const ldpmp_cli_enum newton[] = {{"full", LDPMP_NEWTON_FULL},
+                                          {"modified", LDPMP_NEWTON_MODIFIED},
+                                          {"initial", LDPMP_NEWTON_INITIAL},
+                                          {NULL, LDPMP_NEWTON_FULL}};
+  static const ldpmp_cli_enum integrator[] = {
+      {"explicit", LDPMP_INTEGRATOR_EXPLICIT},
+      {"cvode", LDPMP_INTEGRATOR_CVODE},
+      {NULL, LDPMP_INTEGRATOR_EXPLICIT}};
+  static const ldpmp_cli_enum volstrain[] = {{"tet", LDPMP_VOLSTRAIN_TET},
+                                             {"volume", LDPMP_VOLSTRAIN_VOLUME},
+                                             {"cell", LDPMP_VOLSTRAIN_CELL},
+                                             {NULL, LDPMP_VOLSTRAIN_TET}};
+  static const ldpmp_cli_enum tangent[] = {
+      {"numerical", LDPMP_TANGENT_DIFFERENCED},
+      {"material", LDPMP_TANGENT_LAW},
+      {NULL, LDPMP_TANGENT_DIFFERENCED}};
+  so->linear = (ldpmp_linear_kind)ldpmp_cli_enum_value(in, "solver.linear",
+                                                       linear);
+  so->newton = (ldpmp_newton_kind)ldpmp_cli_enum_value(in, "solver.newton",
+                                                       newton);
   so->rtol_force = ldpmp_input_real(in, "solver.rtol");
   so->atol_force = ldpmp_input_real(in, "solver.atol_force");
   so->max_iterations = (int)ldpmp_input_int(in, "solver.max_iterations");
@@ -377,15 +408,18 @@ int ldpmp_cli_read_run(const ldpmp_input *in, ldpmp_run_config *cfg) {
   so->line_search = ldpmp_input_bool(in, "solver.line_search");
   ldpmp_lattice_options *lo = &cfg->lattice;
   lo->integrator =
-      (ldpmp_integrator_kind)ldpmp_input_enum(in, "solver.facet_integrator");
+      (ldpmp_integrator_kind)ldpmp_cli_enum_value(in, "solver.facet_integrator",
+                                                  integrator);
   lo->integrator_options.rtol = ldpmp_input_real(in, "solver.facet_rtol");
   lo->integrator_options.atol = ldpmp_input_real(in, "solver.facet_atol");
+  lo->integrator_options.overstress_time =
+      ldpmp_input_real(in, "solver.overstress_time");
   lo->volstrain =
-      (ldpmp_volstrain_kind)ldpmp_input_enum(in, "solver.volumetric_strain");
+      (ldpmp_volstrain_kind)ldpmp_cli_enum_value(in, "solver.volumetric_strain",
+                                                 volstrain);
   lo->threads = (int)ldpmp_input_int(in, "solver.threads");
-  so->tangent = ldpmp_input_enum(in, "solver.tangent") == 0
-                    ? LDPMP_TANGENT_DIFFERENCED
-                    : LDPMP_TANGENT_LAW;
+  so->tangent = (ldpmp_tangent_kind)ldpmp_cli_enum_value(in, "solver.tangent",
+                                                         tangent);
   lo->exclude_crack = ldpmp_input_bool(in, "solver.exclude_crack_opening");
   const char *name = ldpmp_input_string(in, "output.name");
   if (!name[0] || strchr(name, '/') || strlen(name) >= sizeof cfg->name) {
@@ -610,7 +644,12 @@ int ldpmp_cli_build_bc(const ldpmp_input *in, const ldpmp_mesh *mesh,
       break;
     }
     snprintf(q, sizeof q, "%s.contact", p);
-    ldpmp_contact contact = (ldpmp_contact)ldpmp_input_enum(in, q);
+    static const ldpmp_cli_enum contacts[] = {
+        {"bonded", LDPMP_CONTACT_BONDED},
+        {"frictionless", LDPMP_CONTACT_FRICTIONLESS},
+        {NULL, LDPMP_CONTACT_BONDED}};
+    ldpmp_contact contact =
+        (ldpmp_contact)ldpmp_cli_enum_value(in, q, contacts);
     int platen = -1;
     rc = ldpmp_bc_add_platen(bc, nodes, cnt, contact, normal, &platen);
     free(nodes);

@@ -129,13 +129,13 @@ int ldpmp_geometry_validate(const ldpmp_specimen *s,
   /* particles */
   if (!(o->d_min > 0) || !isfinite(o->d_min)) {
     LDPMP_ERROR(LDPMP_EINVAL, "d_min must be > 0 (got %g m)", o->d_min);
-    return bad(bad_key, "particles.d_min");
+    return bad(bad_key, "d_min");
   }
   if (!(o->d_max > o->d_min) || !isfinite(o->d_max)) {
     LDPMP_ERROR(LDPMP_EINVAL,
                 "d_min (%g m) must be smaller than d_max (%g m)", o->d_min,
                 o->d_max);
-    return bad(bad_key, "particles.d_min");
+    return bad(bad_key, "d_min");
   }
   if (o->filler_fraction != 0 &&
       !(o->filler_fraction > 0 && o->filler_fraction < 1)) {
@@ -149,19 +149,19 @@ int ldpmp_geometry_validate(const ldpmp_specimen *s,
                 "volume fraction must be in (0, 0.75) (got %g); spheres "
                 "of a graded filler do not pack denser at random",
                 o->volume_fraction);
-    return bad(bad_key, "particles.volume_fraction");
+    return bad(bad_key, "volume_fraction");
   }
   if (o->psd == LDPMP_PSD_FULLER) {
     if (!(o->fuller_exponent > 0 && o->fuller_exponent < 3)) {
       LDPMP_ERROR(LDPMP_EINVAL, "Fuller exponent must be in (0, 3) (got %g)",
                   o->fuller_exponent);
-      return bad(bad_key, "particles.fuller_exponent");
+      return bad(bad_key, "fuller_exponent");
     }
   } else if (o->psd == LDPMP_PSD_SIEVE) {
     if (o->sieve_count < 2 || o->sieve_count > LDPMP_SIEVE_MAX) {
       LDPMP_ERROR(LDPMP_EINVAL, "sieve curve needs 2..%d points (got %zu)",
                   LDPMP_SIEVE_MAX, o->sieve_count);
-      return bad(bad_key, "particles.sieve.diameter");
+      return bad(bad_key, "sieve_diameter");
     }
     for (size_t k = 0; k < o->sieve_count; k++) {
       if (!(o->sieve_diameter[k] > 0) ||
@@ -170,7 +170,7 @@ int ldpmp_geometry_validate(const ldpmp_specimen *s,
                     "sieve diameters must be positive and strictly "
                     "ascending (point %zu: %g m)",
                     k, o->sieve_diameter[k]);
-        return bad(bad_key, "particles.sieve.diameter");
+        return bad(bad_key, "sieve_diameter");
       }
       if (!(o->sieve_passing[k] >= 0 && o->sieve_passing[k] <= 1) ||
           (k > 0 && o->sieve_passing[k] < o->sieve_passing[k - 1])) {
@@ -178,7 +178,7 @@ int ldpmp_geometry_validate(const ldpmp_specimen *s,
                     "sieve passing fractions must be in [0, 1] and "
                     "non-decreasing (point %zu: %g)",
                     k, o->sieve_passing[k]);
-        return bad(bad_key, "particles.sieve.passing");
+        return bad(bad_key, "sieve_passing");
       }
     }
     if (o->sieve_diameter[0] >= o->d_max ||
@@ -186,7 +186,7 @@ int ldpmp_geometry_validate(const ldpmp_specimen *s,
       LDPMP_ERROR(LDPMP_EINVAL,
                   "the sieve curve must overlap [d_min, d_max] = [%g, %g] m",
                   o->d_min, o->d_max);
-      return bad(bad_key, "particles.sieve.diameter");
+      return bad(bad_key, "sieve_diameter");
     }
     {
       /* passing must increase between d_min and d_max */
@@ -220,18 +220,18 @@ int ldpmp_geometry_validate(const ldpmp_specimen *s,
                     "the sieve curve has no material between d_min and "
                     "d_max (passing %g at d_min, %g at d_max)",
                     f0, f1);
-        return bad(bad_key, "particles.sieve.passing");
+        return bad(bad_key, "sieve_passing");
       }
     }
   } else {
     LDPMP_ERROR(LDPMP_EINVAL, "unknown size distribution kind %d",
                 (int)o->psd);
-    return bad(bad_key, "particles.distribution");
+    return bad(bad_key, "psd");
   }
   if (!(o->surface_spacing > 0) || !isfinite(o->surface_spacing)) {
     LDPMP_ERROR(LDPMP_EINVAL, "surface spacing must be > 0 (got %g)",
                 o->surface_spacing);
-    return bad(bad_key, "particles.surface_spacing");
+    return bad(bad_key, "surface_spacing");
   }
   if (o->max_sweeps < 1) {
     LDPMP_ERROR(LDPMP_EINVAL, "max_sweeps must be >= 1 (got %ld)",
@@ -253,18 +253,18 @@ int ldpmp_geometry_validate(const ldpmp_specimen *s,
   if (o->max_attempts < 1) {
     LDPMP_ERROR(LDPMP_EINVAL, "max_attempts must be >= 1 (got %ld)",
                 o->max_attempts);
-    return bad(bad_key, "particles.max_attempts");
+    return bad(bad_key, "max_attempts");
   }
   if (!isfinite(o->min_gap)) {
     LDPMP_ERROR(LDPMP_EINVAL, "min_gap must be finite");
-    return bad(bad_key, "particles.min_gap");
+    return bad(bad_key, "min_gap");
   }
   /* specimen */
   for (int k = 0; k < 3; k++) {
     if (!(s->size[k] > 0) || !isfinite(s->size[k])) {
       LDPMP_ERROR(LDPMP_EINVAL, "specimen dimensions must be > 0 (got %g m)",
                   s->size[k]);
-      return bad(bad_key, "specimen.size");
+      return bad(bad_key, "size");
     }
   }
   double need = o->d_max + 2.0 * ldpmp_geometry_clearance(o);
@@ -273,7 +273,7 @@ int ldpmp_geometry_validate(const ldpmp_specimen *s,
                 "specimen (smallest dimension %g m) must be larger than "
                 "d_max + 2 * clearance = %g m",
                 ldpmp_specimen_min_size(s), need);
-    return bad(bad_key, "specimen.size");
+    return bad(bad_key, "size");
   }
   if (s->shape == LDPMP_SPECIMEN_NOTCHED) {
     if (!(s->notch_width > 0) || !(s->notch_width < s->size[0] - 2.0 * need)) {
@@ -281,19 +281,19 @@ int ldpmp_geometry_validate(const ldpmp_specimen *s,
                   "notch width must be in (0, %g) m (the beam length minus "
                   "room for a largest particle each side); got %g m",
                   s->size[0] - 2.0 * need, s->notch_width);
-      return bad(bad_key, "specimen.notch_width");
+      return bad(bad_key, "notch_width");
     }
     if (!(s->notch_depth > 0) || !(s->notch_depth < s->size[1] - need)) {
       LDPMP_ERROR(LDPMP_EINVAL,
                   "notch depth must be in (0, %g) m (the beam depth %g m "
                   "minus room for a largest particle); got %g m",
                   s->size[1] - need, s->size[1], s->notch_depth);
-      return bad(bad_key, "specimen.notch_depth");
+      return bad(bad_key, "notch_depth");
     }
   } else if (s->shape != LDPMP_SPECIMEN_BOX &&
              s->shape != LDPMP_SPECIMEN_CYLINDER) {
     LDPMP_ERROR(LDPMP_EINVAL, "unknown specimen shape %d", (int)s->shape);
-    return bad(bad_key, "specimen.shape");
+    return bad(bad_key, "shape");
   }
   return LDPMP_SUCCESS;
 }
