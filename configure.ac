@@ -70,7 +70,7 @@ AC_SUBST([SUITESPARSE_LIBS])
 
 # ---------------------------------------------------------------- SUNDIALS (no .pc file on Debian)
 save_CPPFLAGS="$CPPFLAGS"; CPPFLAGS="$CPPFLAGS $SUITESPARSE_CPPFLAGS"
-AC_CHECK_HEADERS([cvode/cvode.h nvector/nvector_serial.h sunmatrix/sunmatrix_dense.h sunmatrix/sunmatrix_sparse.h sunlinsol/sunlinsol_dense.h sunlinsol/sunlinsol_klu.h],
+AC_CHECK_HEADERS([cvode/cvode.h nvector/nvector_serial.h sunmatrix/sunmatrix_dense.h sunmatrix/sunmatrix_sparse.h sunlinsol/sunlinsol_dense.h sunlinsol/sunlinsol_klu.h sunlinsol/sunlinsol_spgmr.h],
   [], [LDPMP_MISSING([SUNDIALS header $ac_header], [libsundials-dev])])
 AC_MSG_CHECKING([SUNDIALS version (6.x or 7.x supported)])
 AC_COMPILE_IFELSE([AC_LANG_PROGRAM([[#include <sundials/sundials_config.h>
@@ -82,7 +82,7 @@ AC_COMPILE_IFELSE([AC_LANG_PROGRAM([[#include <sundials/sundials_config.h>
    AC_MSG_ERROR([SUNDIALS 6.x or 7.x is required (found another version in sundials/sundials_config.h). Install libsundials-dev from Debian 12 (6.4.1).])])
 CPPFLAGS="$save_CPPFLAGS"
 SUNDIALS_LIBS=""
-for lib in sundials_cvode sundials_nvecserial sundials_sunmatrixdense sundials_sunmatrixsparse sundials_sunlinsoldense sundials_sunlinsolklu; do
+for lib in sundials_cvode sundials_nvecserial sundials_sunmatrixdense sundials_sunmatrixsparse sundials_sunlinsoldense sundials_sunlinsolklu sundials_sunlinsolspgmr; do
   AS_VAR_PUSHDEF([ldpmp_have], [ldpmp_cv_lib_$lib])
   AC_CACHE_CHECK([for -l$lib], [ldpmp_have], [
     save_LIBS="$LIBS"; LIBS="-l$lib $SUITESPARSE_LIBS -lm $LIBS"

@@ -148,6 +148,27 @@ int ldpmp_lattice_evaluate(ldpmp_lattice *lat, const double *u, double dt,
 int ldpmp_lattice_set_environment(ldpmp_lattice *lat, double rate_factor,
                                   double sigma_D0);
 
+/**
+ * Internal forces f = sum_k Gamma_k l_k B_k^T s_k (dof_count) of given facet
+ * stresses @p sigma (4 per facet: sigma_V, sigma_ND, sigma_M, sigma_L), the
+ * same virtual-work assembly as ldpmp_lattice_evaluate, without any facet
+ * update (the committed and trial states are not touched).
+ */
+void ldpmp_lattice_assemble_forces(ldpmp_lattice *lat, const double *sigma,
+                                   double *f);
+
+/**
+ * Replace the committed state by displacements @p u and facet states
+ * @p states (facet_count; their `sigma` fields become the committed
+ * stresses, the committed strains are recomputed from u). For schemes that
+ * integrate the facet internal variables themselves (the structure-level
+ * integrator) and hand their state back for output and checks. Crack
+ * exclusion weights are not rebuilt (such schemes run without damage).
+ */
+void ldpmp_lattice_set_committed(ldpmp_lattice *lat, const double *u,
+                                 const ldpmp_facet_state *states);
+
+
 /** Accept the last trial evaluation as the converged state at u. */
 void ldpmp_lattice_commit(ldpmp_lattice *lat, const double *u);
 

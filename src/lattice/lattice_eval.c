@@ -78,9 +78,9 @@ int ldpmp_lattice_strains(const ldpmp_lattice *lat, const double *u,
 }
 
 /* Generalised stress s and tangent C = ds/deps for facet k (see header). */
-static void facet_generalised(const ldpmp_lattice *L, size_t k, double s[4],
-                              double C[16]) {
-  const double *sg = L->sig_new + 4 * k;
+static void facet_generalised(const ldpmp_lattice *L, size_t k,
+                              const double *sig, double s[4], double C[16]) {
+  const double *sg = sig + 4 * k;
   const double *T = L->tan_new + 16 * k;
   if (L->vd) {
     s[0] = sg[0] - sg[1];
@@ -215,9 +215,11 @@ static int facet_failure_error(const ldpmp_lattice *L,
       e[3], dt);
 }
 
-/* serial virtual-work assembly in fixed element order: f_int and, if
-   kvalues is not NULL, the tangent values in the CSC pattern */
-static void assemble(ldpmp_lattice *L, double *f_int, double *kvalues) {
+/* serial virtual-work assembly in fixed element order: f_int from the
+   facet stresses sig (4 per facet) and, if kvalues is not NULL, the tangent
+   values in the CSC pattern (from tan_new) */
+static void assemble(ldpmp_lattice *L, const double *sig, double *f_int,
+                     double *kvalues) {
   memset(f_int, 0, L->dof_count * sizeof(double));
   if (kvalues) {
     memset(kvalues, 0, L->nnz * sizeof(double));
@@ -245,7 +247,7 @@ static void assemble(ldpmp_lattice *L, double *f_int, double *kvalues) {
          p++) {
       size_t k = L->elem_facets[p];
       double s[4], C[16];
-      facet_generalised(L, k, s, kvalues ? C : NULL);
+      facet_generalised(L, k, sig, s, kvalues ? C : NULL);
       double w = L->gamma_l[k];
       const double *B = L->B + 36 * k;
       size_t idx[12];
@@ -361,9 +363,28 @@ int ldpmp_lattice_evaluate(ldpmp_lattice *L, const double *u, double dt,
     return facet_failure_error(L, &fail, dt);
   }
   /* 4. assembly */
-  assemble(L, f_int, kvalues);
+  assemble(L, L->sig_new, f_int, kvalues);
   if (stats) {
     stats->assembly_seconds = now_seconds() - t1;
   }
   return LDPMP_SUCCESS;
+}
+
+void ldpmp_lattice_assemble_forces(ldpmp_lattice *lat, const double *sigma,
+                                   double *f) {
+  assemble(lat, sigma, f, NULL);
+}
+
+void ldpmp_lattice_set_committed(ldpmp_lattice *L, const double *u,
+                                 const ldpmp_facet_state *states) {
+  size_t nf = L->facet_count;
+  memcpy(L->st_old, states, nf * sizeof(ldpmp_facet_state));
+  memcpy(L->st_new, states, nf * sizeof(ldpmp_facet_state));
+  ldpmp_lattice_strains(L, u, L->eps_old);
+  memcpy(L->eps_new, L->eps_old, 4 * nf * sizeof(double));
+  for (size_t k = 0; k < nf; k++) {
+    memcpy(L->sig_old + 4 * k, states[k].sigma, 4 * sizeof(double));
+  }
+  memcpy(L->sig_new, L->sig_old, 4 * nf * sizeof(double));
+  memcpy(L->u_old, u, L->dof_count * sizeof(double));
 }

@@ -280,3 +280,11 @@ void ldpmp_solver_contract_(const ldpmp_solver *s, const double *f,
   contract(s, f, g);
 }
 int ldpmp_solver_factorize_(ldpmp_solver *s) { return factorize(s); }
+void ldpmp_solver_set_prescribed_(const ldpmp_solver *s, double t,
+                                  double *v) {
+  set_prescribed(s, t, v, NULL);
+}
+double ldpmp_solver_external_force_(const ldpmp_solver *s, size_t e,
+                                    double t) {
+  return external_force(s, e, t);
+}

@@ -77,6 +77,11 @@ struct ldpmp_solver {
 void ldpmp_solver_expand_(const ldpmp_solver *s, const double *v, double *u);
 void ldpmp_solver_contract_(const ldpmp_solver *s, const double *f, double *g);
 int ldpmp_solver_factorize_(ldpmp_solver *s);
+/* newton.c: the prescribed extended values at time t and the external
+   force on extended DOF e (for src/solver/ts_structure_cvode.c) */
+void ldpmp_solver_set_prescribed_(const ldpmp_solver *s, double t, double *v);
+double ldpmp_solver_external_force_(const ldpmp_solver *s, size_t e,
+                                    double t);
 
 /* Set the facet law's environmental shift factors of the interval
  * [t0, t1] on the lattice (no-op without an environment). solver.c */
