@@ -34,6 +34,7 @@
 #include "ldpmp/core.h"
 #include "ldpmp/lattice.h"
 #include "ldpmp/solver.h"
+#include "ldpmp/ts_structure.h"
 
 LDPMP_BEGIN_DECLS
 
@@ -177,6 +178,18 @@ void ldpmp_indirect_options_defaults(ldpmp_indirect_options *o);
 int ldpmp_scheme_indirect_create(ldpmp_solver *solver,
                                  const ldpmp_indirect_options *opt,
                                  ldpmp_scheme *out);
+
+/**
+ * Scheme "structure": the viscous state of the whole lattice under one
+ * CVODE integrator (ldpmp_ts_structure, include/ldpmp/ts_structure.h) on
+ * @p solver (at t = 0; its loading's step ends become the output times).
+ * For viscoelastic histories without damage or compaction; stops with
+ * LDPMP_EFAILED if a facet reaches a boundary. Restart continues to the
+ * tolerance (CVODE re-initialised), not bit for bit.
+ */
+int ldpmp_scheme_structure_create(ldpmp_solver *solver,
+                                  const ldpmp_ts_structure_options *opt,
+                                  ldpmp_scheme *out);
 
 /* ---------------------------------------------------------------- driver */
 

@@ -9,7 +9,7 @@
  * Formulation (docs/formulation.md, "Structure-level time integration"):
  * state y = the viscous strains e_mu (3 per unit: ND, M, L) of every facet
  * and unit, plus every facet's viscous dissipation density (for the
- * energies; not error-controlled). For a state y and time t, the unit
+ * energies; absolute tolerance atol 1e-3 E_D). For a state y and time t, the unit
  * stresses are sigma_mu = E_mu (eps_D - e_mu), the volumetric stress
  * E_V eps_V and the long-term unit E_long eps_D (Eqs. 9-10), so the
  * internal forces are K_g u - G y with the glassy (instantaneous) stiffness
@@ -40,7 +40,7 @@ LDPMP_BEGIN_DECLS
 typedef struct {
   double rtol;     /**< CVODE relative tolerance (default 1e-6) */
   double atol;     /**< absolute tolerance on viscous strains (1);
-                        <= 0 (default): 1e-6 rtol */
+                        <= 0 (default): 1e-4 rtol */
   long max_steps;  /**< internal steps per advance (default 1000000) */
   int precondition; /**< nonzero (default): facet-local preconditioner */
   int max_krylov;  /**< SPGMR Krylov dimension (default 5) */
@@ -97,6 +97,14 @@ int ldpmp_ts_structure_advance(ldpmp_ts_structure *ts, double t_out,
 /** Cumulative counters. */
 void ldpmp_ts_structure_get_stats(const ldpmp_ts_structure *ts,
                                   ldpmp_ts_structure_stats *st);
+
+/** Restart state (the viscous state at the last output time, the last
+ *  output's values and forces): a restored integrator re-initialises CVODE
+ *  there, so a restarted run continues to the tolerance, not bit for bit
+ *  (the BDF history starts anew). */
+size_t ldpmp_ts_structure_state_bytes(const ldpmp_ts_structure *ts);
+void ldpmp_ts_structure_state_save(const ldpmp_ts_structure *ts, void *buf);
+int ldpmp_ts_structure_state_load(ldpmp_ts_structure *ts, const void *buf);
 
 LDPMP_END_DECLS
 #endif /* LDPMP_TS_STRUCTURE_H */

@@ -421,6 +421,25 @@ int ldpmp_cmd_run(int argc, char **argv) {
   if (!rc) {
     rc = ldpmp_cli_read_environment(in, &mat, &env);
   }
+  if (!rc && cfg.time_integration == 1 && mat.split != LDPMP_SPLIT_VD) {
+    rc = ldpmp_input_error(in, "solver.time_integration",
+                           "\"structure\" needs the volumetric-deviatoric "
+                           "split (material.split = \"vd\")");
+  }
+  if (!rc && cfg.time_integration == 1 && cfg.indirect) {
+    rc = ldpmp_input_error(in, "solver.time_integration",
+                           "\"structure\" integrates a prescribed loading "
+                           "history; loading.indirect needs the grid "
+                           "(\"grid\")");
+  }
+  if (!rc && cfg.time_integration == 1 && ldpmp_environment_active(&env)) {
+    /* the structure integrator has no temperature/humidity shift (yet):
+       refuse rather than integrate the wrong relaxation times */
+    rc = ldpmp_input_error(in, "solver.time_integration",
+                           "\"structure\" does not apply the environment "
+                           "group's temperature/humidity shift; use "
+                           "\"grid\" with an environment history");
+  }
   if (rc) {
     ldpmp_cli_report_error();
     ldpmp_input_destroy(&in);
@@ -583,8 +602,21 @@ int ldpmp_cmd_run(int argc, char **argv) {
   dopt.output_every = cfg.vtk_every;
   dopt.checkpoint_every = cfg.checkpoint_every;
   dopt.checkpoint_path = ck_path;
-  if ((rc = ldpmp_cli_build_scheme(in, mesh, &cfg, solver, &dopt.scheme)) !=
-      0) {
+  if (cfg.time_integration == 1) {
+    if (cfg.lattice.integrator != LDPMP_INTEGRATOR_EXPLICIT) {
+      ldpmp_log_info("solver.facet_integrator is not used by "
+                     "time_integration = \"structure\"");
+    }
+    ldpmp_log_info("time integration: structure (CVODE BDF on the viscous "
+                   "strains of %zu facets, rtol %g); the %ld step ends of "
+                   "the loading are output times", mesh->facet_count,
+                   cfg.structure.rtol, ldpmp_loading_step_count(&cfg.loading));
+    if ((rc = ldpmp_scheme_structure_create(solver, &cfg.structure,
+                                            &dopt.scheme)) != 0) {
+      goto fail;
+    }
+  } else if ((rc = ldpmp_cli_build_scheme(in, mesh, &cfg, solver,
+                                           &dopt.scheme)) != 0) {
     goto fail;
   }
   if ((rc = ldpmp_driver_create(&dopt, &driver)) != 0) {

@@ -195,6 +195,25 @@ const ldpmp_key ldpmp_schema_run_solver[] = {
             "dd/dt = <phi>/overstress_time (rate-independent as it -> 0); 0: "
             "the rate-independent return at step ends (as in ldpmp facet)",
      .def = "0", .range = "[0, inf)"},
+    {.name = "time_integration", .type = LDPMP_KEY_ENUM,
+     .choices = "grid|structure", .def = "grid",
+     .doc = "grid: the loading's step grid, each step solved by Newton with "
+            "the facet integrator (the paper's scheme); structure: the "
+            "viscous strains of every facet under one CVODE integrator "
+            "(BDF, error control by time_rtol/time_atol, own steps; the "
+            "grid's step ends are output times only), equilibrium solved "
+            "with the glassy stiffness; viscoelasticity without damage or "
+            "compaction only (the run stops if a facet reaches a boundary), "
+            "material.split = vd"},
+    {.name = "time_rtol", .type = LDPMP_KEY_REAL, .def = "1e-6",
+     .range = "[1e-12, 0.1]",
+     .doc = "relative tolerance of the error-controlled time integration "
+            "(time_integration = structure)"},
+    {.name = "time_atol", .type = LDPMP_KEY_REAL, .def = "0",
+     .range = "[0, 1]",
+     .doc = "absolute tolerance on the viscous (creep) strains; 0: 1e-4 "
+            "time_rtol (strains below ~1e-4 are then controlled in absolute "
+            "terms)"},
     {.name = "volumetric_strain", .type = LDPMP_KEY_ENUM,
      .choices = "tet|volume|cell", .def = "tet",
      .doc = "eps_V: tet = Eq. 4 per tetrahedron; volume = linearised volume "
@@ -414,6 +433,10 @@ int ldpmp_cli_read_run(const ldpmp_input *in, ldpmp_run_config *cfg) {
   lo->integrator_options.atol = ldpmp_input_real(in, "solver.facet_atol");
   lo->integrator_options.overstress_time =
       ldpmp_input_real(in, "solver.overstress_time");
+  cfg->time_integration = (int)ldpmp_input_enum(in, "solver.time_integration");
+  ldpmp_ts_structure_options_defaults(&cfg->structure);
+  cfg->structure.rtol = ldpmp_input_real(in, "solver.time_rtol");
+  cfg->structure.atol = ldpmp_input_real(in, "solver.time_atol");
   lo->volstrain =
       (ldpmp_volstrain_kind)ldpmp_cli_enum_value(in, "solver.volumetric_strain",
                                                  volstrain);

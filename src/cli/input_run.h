@@ -7,6 +7,7 @@
 #include "ldpmp/input.h"
 #include "ldpmp/lattice.h"
 #include "ldpmp/solver.h"
+#include "ldpmp/ts_structure.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -25,6 +26,8 @@ typedef struct {
   ldpmp_loading loading;
   ldpmp_solver_options solver;
   ldpmp_lattice_options lattice;
+  int time_integration; /* 0 grid, 1 structure (solver.time_integration) */
+  ldpmp_ts_structure_options structure; /* time_rtol, time_atol */
   char name[128];
   char directory[512];
   long vtk_every;

@@ -15,3 +15,8 @@ check_PROGRAMS += tests/test_ts_structure
 tests_test_ts_structure_SOURCES = tests/test_ts_structure.c tests/mesh_util.h
 tests_test_ts_structure_LDADD = libldpmp.la $(LDPMP_DEPS_LIBS)
 TESTS += tests/test_ts_structure
+bench_programs += bench/bench_structure
+BENCH_PROGRAMS_RUN += bench/bench_structure
+bench_bench_structure_SOURCES = bench/bench_structure.c \
+	verification/common/vstructure.h
+bench_bench_structure_LDADD = libldpmp.la $(LDPMP_DEPS_LIBS)

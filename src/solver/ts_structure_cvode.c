@@ -364,7 +364,7 @@ int ldpmp_ts_structure_create(ldpmp_solver *s,
     ldpmp_ts_structure_options_defaults(&ts->opt);
   }
   if (ts->opt.atol <= 0.0) {
-    ts->opt.atol = 1e-6 * ts->opt.rtol;
+    ts->opt.atol = 1e-4 * ts->opt.rtol;
   }
   ts->nf = ts->mesh->facet_count;
   ts->M = m->chain_count;
@@ -823,6 +823,71 @@ int ldpmp_ts_structure_advance(ldpmp_ts_structure *ts, double t_out,
     delta->seconds_assembly -= before.seconds_assembly;
     delta->seconds_facet -= before.seconds_facet;
     delta->seconds_total -= before.seconds_total;
+  }
+  return LDPMP_SUCCESS;
+}
+
+/* ---------------------------------------------------------- checkpoint */
+
+/* state: t, the viscous state y, the last output's extended values and
+ * forces, the history maxima */
+size_t ldpmp_ts_structure_state_bytes(const ldpmp_ts_structure *ts) {
+  return sizeof(double) *
+         (1 + ts->nf * ts->nk + 2 * ts->next + 3 * ts->nf);
+}
+
+void ldpmp_ts_structure_state_save(const ldpmp_ts_structure *ts, void *buf) {
+  double *b = buf;
+  b[0] = ts->t;
+  b += 1;
+  /* y at the last output time (CVODE may be past it: its interpolant) */
+  if (ts->tcur > ts->t) {
+    N_Vector yo = N_VClone(ts->y);
+    if (yo && CVodeGetDky(ts->mem, ts->t, 0, yo) >= 0) {
+      memcpy(b, N_VGetArrayPointer(yo), ts->nf * ts->nk * sizeof(double));
+    } else {
+      memcpy(b, N_VGetArrayPointer(ts->y), ts->nf * ts->nk * sizeof(double));
+    }
+    if (yo) {
+      N_VDestroy(yo);
+    }
+  } else {
+    memcpy(b, N_VGetArrayPointer(ts->y), ts->nf * ts->nk * sizeof(double));
+  }
+  b += ts->nf * ts->nk;
+  memcpy(b, ts->v_out, ts->next * sizeof(double));
+  b += ts->next;
+  memcpy(b, ts->g_out, ts->next * sizeof(double));
+  b += ts->next;
+  memcpy(b, ts->states_dmax, 3 * ts->nf * sizeof(double));
+}
+
+int ldpmp_ts_structure_state_load(ldpmp_ts_structure *ts, const void *buf) {
+  const double *b = buf;
+  ts->t = b[0];
+  ts->tcur = b[0];
+  b += 1;
+  memcpy(N_VGetArrayPointer(ts->y), b, ts->nf * ts->nk * sizeof(double));
+  b += ts->nf * ts->nk;
+  memcpy(ts->v_out, b, ts->next * sizeof(double));
+  b += ts->next;
+  memcpy(ts->g_out, b, ts->next * sizeof(double));
+  b += ts->next;
+  memcpy(ts->states_dmax, b, 3 * ts->nf * sizeof(double));
+  raw_counters c;
+  cvode_counters(ts, &c);
+  ts->base.steps += c.steps;
+  ts->base.rhs += c.rhs;
+  ts->base.nni += c.nni;
+  ts->base.etf += c.etf;
+  ts->base.ncf += c.ncf;
+  ts->pend = c;
+  ts->pending = 1;
+  ts->reinits++;
+  int flag = CVodeReInit(ts->mem, ts->t, ts->y);
+  if (flag < 0) {
+    return LDPMP_ERROR(LDPMP_ENUMERIC, "structure integrator: restart: %s",
+                       CVodeGetReturnFlagName(flag));
   }
   return LDPMP_SUCCESS;
 }
