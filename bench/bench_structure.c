@@ -143,6 +143,7 @@ static int run_chain(const ldpmp_mesh *M, int eyring) {
 }
 
 int main(void) {
+  setvbuf(stdout, NULL, _IOLBF, 0);
   ldpmp_log_set_level(LDPMP_LOG_WARN);
   ldpmp_mesh *M = vs_mesh();
   if (!M) {

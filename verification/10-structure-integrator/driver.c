@@ -101,6 +101,17 @@ static void study(const ldpmp_mesh *M, int eyring, FILE *wp, FILE *tr) {
                "%s: steps per decade, max/min over 1e0..1e9 s (rtol %.0e)",
                lab, rt[k]);
       vc_check_le(what, (double)smax / (double)(smin > 0 ? smin : 1), 4.0);
+      /* a cost proportional to the horizon would give ~1e6 here, one growing
+         with its log ~1 (units relaxing in given decades move it by a few) */
+      long first = 0, last = 0;
+      for (int j = 1; j <= 3; j++) {
+        first += s.steps_decade[j];
+        last += s.steps_decade[VS_DECADES + 1 - j];
+      }
+      snprintf(what, sizeof what,
+               "%s: steps in the last three decades / the first three "
+               "(rtol %.0e)", lab, rt[k]);
+      vc_check_le(what, (double)last / (double)(first > 0 ? first : 1), 3.0);
     }
   }
   snprintf(what, sizeof what,
