@@ -120,24 +120,26 @@ static int run_chain(const ldpmp_mesh *M, int eyring) {
     double st = (double)r6.steps;
     printf("  per-step cost, structure rtol 1e-6: %.2f RHS, %.2f Newton, "
            "%.2f Krylov, %.2f sparse solves, %.0f facet evaluations, %ld "
-           "factorisation(s) in all; CPU per step %.3f ms = solves %.3f + "
-           "facet rates %.3f + rest (strains, assembly, CVODE vector "
-           "algebra) %.3f\n",
+           "factorisation(s) in all; CPU per step %.3f ms = sparse solves "
+           "%.3f + facet rates %.3f + strains and force assembly %.3f + "
+           "rest (CVODE: vector algebra, Krylov, preconditioner) %.3f\n",
            (double)r6.rhs / st, (double)r6.newton / st,
            (double)r6.krylov / st, (double)r6.solves / st,
            (double)r6.facet_evals / st, r6.factorizations,
            1e3 * r6.cpu / st, 1e3 * r6.seconds_solve / st,
-           1e3 * r6.seconds_facet / st, 1e3 * r6.seconds_other / st);
+           1e3 * r6.seconds_facet / st, 1e3 * r6.seconds_kin / st,
+           1e3 * (r6.seconds_other - r6.seconds_kin) / st);
   }
   if (vs_run_grid(M, &mat, 32, &r) == 0) {
     double st = (double)r.steps;
     printf("  per-step cost, grid 32/decade: %.2f Newton, %.2f "
            "factorisations, %.2f solves, %.0f facet advances; CPU per step "
-           "%.3f ms = linear solver %.3f + facet updates %.3f + rest %.3f\n",
+           "%.3f ms (wall-clock inside it, under the machine's load: linear "
+           "solver %.3f ms, facet updates %.3f ms)\n",
            (double)r.newton / st, (double)r.factorizations / st,
            (double)r.solves / st, (double)r.facet_evals / st,
            1e3 * r.cpu / st, 1e3 * r.seconds_solve / st,
-           1e3 * r.seconds_facet / st, 1e3 * r.seconds_other / st);
+           1e3 * r.seconds_facet / st);
   }
   return 0;
 }

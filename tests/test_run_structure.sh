@@ -67,7 +67,7 @@ ok $? "structure creep run: CVODE columns in run.csv; vs explicit grid 32x finer
 
 # restart from the checkpoint of step 12 continues to the tolerance
 cp "$w/out/s/run.csv" "$w/run_full.csv"
-"$LDPMP" run --stop-after 12 "$w/s.cfg" >/dev/null 2>"$w/err_r1"; rc1=$?
+"$LDPMP" run --overwrite --stop-after 12 "$w/s.cfg" >/dev/null 2>"$w/err_r1"; rc1=$?
 "$LDPMP" run --restart "$w/s.cfg" >/dev/null 2>"$w/err_r2"; rc2=$?
 res=$(python3 - "$w/run_full.csv" "$w/out/s/run.csv" <<'PY'
 import csv, sys

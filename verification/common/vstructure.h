@@ -160,6 +160,7 @@ typedef struct {
   long rhs, solves, factorizations, newton, krylov;
   long steps_decade[VS_DECADES + 1]; /* [0] the ramp, [j] decade j */
   double seconds_solve, seconds_facet, seconds_other;
+  double seconds_kin; /* structure: strains + force assembly (CPU) */
 } vs_result;
 
 /* explicit grid scheme, nd steps per decade */
@@ -238,6 +239,7 @@ static inline int vs_run_structure(const ldpmp_mesh *M,
     res->seconds_solve = st.seconds_solve;
     res->seconds_facet = st.seconds_facet;
     res->seconds_other = res->cpu - st.seconds_solve - st.seconds_facet;
+    res->seconds_kin = st.seconds_strain + st.seconds_assembly;
   }
   ldpmp_ts_structure_destroy(&ts);
   vs_rig_destroy(&r);
