@@ -28,7 +28,7 @@ solver = { rtol = 1e-10; $3 };
 output = { name = "$1"; directory = "$w/out"; vtk_every = 0; checkpoint_every = 4; plot = false; };
 CFG
 }
-echo "1..6"
+echo "1..7"
 cfg bad1 "nu = 0.35;" 'time_integration = "structure"; time_rtol = 2.0;' 20 > "$w/bad1.cfg"
 "$LDPMP" run "$w/bad1.cfg" >/dev/null 2>"$w/err"; rc=$?
 [ $rc -eq 2 ] && grep -q "bad1.cfg:[0-9]*: solver.time_rtol" "$w/err" && [ ! -e "$w/out/bad1" ]
@@ -90,4 +90,11 @@ ok $? "fracture boundary reached: exit 1 naming the facet ($(grep -o 'facet [0-9
 
 grep -q "time integration: structure" "$w/err_s"
 ok $? "the log names the scheme"
+
+# an environment (temperature shift) is not applied by the scheme: refused
+cfg env "nu = 0.35;" 'time_integration = "structure";' 20 > "$w/env.cfg"
+printf 'environment = { shift = "arrhenius"; activation_energy = 1.0e5; reference_temperature = 296.0;\n  temperature = { times = [0.0, 100.0]; values = [296.0, 320.0]; }; };\n' >> "$w/env.cfg"
+"$LDPMP" run "$w/env.cfg" >/dev/null 2>"$w/err"; rc=$?
+[ $rc -eq 2 ] && grep -q "env.cfg:[0-9]*: solver.time_integration" "$w/err" && [ ! -e "$w/out/env" ]
+ok $? "temperature shift with the structure scheme: exit 2 ($(head -c 200 "$w/err"))"
 [ $failed -eq 0 ]
