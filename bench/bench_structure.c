@@ -1,11 +1,11 @@
 /* Benchmark: the structure-level CVODE integrator against the best fixed
  * geometric grid of the explicit scheme, at equal measured error over
- * 1 s .. 1e9 s of creep (the specimen of verification study 10:
+ * 1 s .. 1e9 s of creep (the specimen of verification study 12:
  * verification/common/vstructure.h), linear and Eyring chain, in one run.
  *
  * Error: max over the output times (4 per decade, 1 s .. 1e9 s) of the
  * displacement error relative to the largest displacement, against the
- * structure integrator at rtol 1e-10 (study 10 cross-checks that reference
+ * structure integrator at rtol 1e-10 (study 12 cross-checks that reference
  * against Richardson-extrapolated grids). CPU: process CPU time of the
  * time loop (setup excluded for both). For a target error the CPU time of
  * each method is interpolated log-log between the two measured runs that

@@ -15,7 +15,7 @@ verify_drivers = \
 	verification/07-compaction/driver \
 	verification/09-snapback/driver \
 	verification/11-facet-length/driver \
-	verification/10-structure-integrator/driver
+	verification/12-structure-integrator/driver
 
 # Built by `make` too (small programs) so that a broken driver is noticed
 # at once; never installed.
@@ -45,10 +45,10 @@ verification_09_snapback_driver_LDADD = libldpmp.la $(LDPMP_DEPS_LIBS)
 verification_11_facet_length_driver_SOURCES = \
 	verification/11-facet-length/driver.c verification/common/vcommon.h
 verification_11_facet_length_driver_LDADD = libldpmp.la $(LDPMP_DEPS_LIBS)
-verification_10_structure_integrator_driver_SOURCES = \
-	verification/10-structure-integrator/driver.c \
+verification_12_structure_integrator_driver_SOURCES = \
+	verification/12-structure-integrator/driver.c \
 	verification/common/vcommon.h verification/common/vstructure.h
-verification_10_structure_integrator_driver_LDADD = libldpmp.la $(LDPMP_DEPS_LIBS)
+verification_12_structure_integrator_driver_LDADD = libldpmp.la $(LDPMP_DEPS_LIBS)
 
 VERIFY_ENV = LDPMP='$(abs_top_builddir)/ldpmp' PYTHON_VTK='$(PYTHON_VTK)' \
 	VERIFY_BINDIR='$(abs_top_builddir)/verification' \
@@ -104,6 +104,6 @@ clean-local: clean-verify
 clean-verify:
 	-rm -rf verification/out
 .PHONY: clean-verify
-EXTRA_DIST += verification/10-structure-integrator/meta \
-	verification/10-structure-integrator/README.md \
-	verification/10-structure-integrator/plot.py
+EXTRA_DIST += verification/12-structure-integrator/meta \
+	verification/12-structure-integrator/README.md \
+	verification/12-structure-integrator/plot.py

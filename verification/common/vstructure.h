@@ -1,4 +1,4 @@
-/* Shared by verification study 10 (structure integrator) and
+/* Shared by verification study 12 (structure integrator) and
  * bench/bench_structure.c: one lattice specimen (a 6 mm cube between
  * bonded platens) under a constant platen force, ramped in 1 s and held to
  * 1e9 s; the explicit grid scheme on nested geometric grids and the

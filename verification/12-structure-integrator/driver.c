@@ -1,4 +1,4 @@
-/* Verification study 10: the structure-level CVODE integrator
+/* Verification study 12: the structure-level CVODE integrator
  * (solver.time_integration = "structure") on one lattice specimen in creep
  * from 1 s to 1e9 s under a constant force, linear and Eyring chain.
  * Reference: the tightest structure run, cross-checked against the

@@ -1,4 +1,4 @@
-"""Figures of study 10 (structure integrator): work-precision (error over
+"""Figures of study 12 (structure integrator): work-precision (error over
 1 s .. 1e9 s against CPU time) of the explicit grid scheme and the
 structure-level CVODE integrator, error against rtol, steps per decade."""
 import os
