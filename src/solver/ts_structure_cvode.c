@@ -125,7 +125,7 @@ static int equilibrium(ldpmp_ts_structure *ts, double t, const double *y) {
   ldpmp_lattice_assemble_forces(ts->lat, ts->sig, ts->f);
   ldpmp_solver_contract_(s, ts->f, ts->g);
   for (size_t r = 0; r < ts->nred; r++) {
-    size_t e = (size_t)s->red_ext[r];
+    size_t e = (size_t)s->reduced_ext[r];
     ts->b[r] = ldpmp_solver_external_force_(s, e, t) - ts->g[e];
   }
   double c2 = cpu_seconds();
@@ -136,7 +136,7 @@ static int equilibrium(ldpmp_ts_structure *ts, double t, const double *y) {
     return rc;
   }
   for (size_t r = 0; r < ts->nred; r++) {
-    ts->v[s->red_ext[r]] = ts->b[r];
+    ts->v[s->reduced_ext[r]] = ts->b[r];
   }
   ldpmp_solver_expand_(s, ts->v, ts->u);
   ldpmp_lattice_strains(ts->lat, ts->u, ts->eps);
@@ -369,9 +369,9 @@ int ldpmp_ts_structure_create(ldpmp_solver *s,
   ts->nf = ts->mesh->facet_count;
   ts->M = m->chain_count;
   ts->nk = 3 * ts->M + 1;
-  ts->ndof = s->ndof;
-  ts->next = s->next;
-  ts->nred = s->nred;
+  ts->ndof = s->dof_count;
+  ts->next = s->ext_count;
+  ts->nred = s->reduced_count;
   ts->boundaries = m->fracture || m->compaction;
   ts->E_V = m->E_V;
   ts->E_D = m->E_D;
@@ -387,7 +387,7 @@ int ldpmp_ts_structure_create(ldpmp_solver *s,
   nnz = (size_t)cp[n];
   size_t nf = ts->nf, M = ts->M;
   ts->kfull = calloc(nnz, sizeof(double));
-  ts->kred = calloc(s->rnnz + 1, sizeof(double));
+  ts->kred = calloc(s->reduced_nnz + 1, sizeof(double));
   ts->v = calloc(ts->next, sizeof(double));
   ts->u = calloc(ts->ndof, sizeof(double));
   ts->eps = calloc(4 * nf, sizeof(double));
@@ -424,13 +424,13 @@ int ldpmp_ts_structure_create(ldpmp_solver *s,
   if (rc) {
     goto fail;
   }
-  for (size_t q = 0; q < s->nscatter; q++) {
-    ts->kred[s->sc_red[q]] += s->sc_coef[q] * ts->kfull[s->sc_full[q]];
+  for (size_t q = 0; q < s->scatter_count; q++) {
+    ts->kred[s->scatter_reduced[q]] += s->scatter_coef[q] * ts->kfull[s->scatter_full[q]];
   }
   ldpmp_linear_kind lk = s->opt.linear == LDPMP_LINEAR_AUTO
                              ? LDPMP_LINEAR_CHOLMOD
                              : s->opt.linear;
-  rc = ldpmp_linsolve_create(lk, ts->nred, s->rcolptr, s->rrowind, &ts->ls);
+  rc = ldpmp_linsolve_create(lk, ts->nred, s->reduced_colptr, s->reduced_rowind, &ts->ls);
   if (rc) {
     goto fail;
   }
