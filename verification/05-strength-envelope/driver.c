@@ -73,6 +73,11 @@ static void make(ldpmp_material *m, paper *p, double mu0, int linear) {
   m->n_t = 0.2;
   m->f_Nc0 = 150e6;
   m->friction = linear ? LDPMP_FRICTION_LINEAR : LDPMP_FRICTION_EXPONENTIAL;
+  /* The paper's envelope itself: the length rule (docs/formulation.md,
+   * "Snap-back") lowers the strength of a facet longer than 0.9 of its
+   * state-dependent characteristic length, which friction-raised strength
+   * in compression-shear shortens below this facet's 0.1 mm. */
+  m->snapback = LDPMP_SNAPBACK_OFF;
   VC_TRY(ldpmp_material_finalize(m, &bad));
   p->ft = 60e6;
   p->fs = 90e6;

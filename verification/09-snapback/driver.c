@@ -4,6 +4,7 @@
  * displacement control of the bar's end, against the closed form of
  * docs/formulation.md ("Indirect displacement control"). SI units. See
  * README.md. */
+#define _POSIX_C_SOURCE 200809L /* clock_gettime in vcommon.h */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
