@@ -837,9 +837,10 @@ size_t ldpmp_ts_structure_state_bytes(const ldpmp_ts_structure *ts) {
 }
 
 void ldpmp_ts_structure_state_save(const ldpmp_ts_structure *ts, void *buf) {
-  double *b = buf;
-  b[0] = ts->t;
-  b += 1;
+  /* the buffer sits at any byte offset of the checkpoint: bytes, memcpy */
+  unsigned char *b = buf;
+  memcpy(b, &ts->t, sizeof(double));
+  b += sizeof(double);
   /* y at the last output time (CVODE may be past it: its interpolant) */
   if (ts->tcur > ts->t) {
     N_Vector yo = N_VClone(ts->y);
@@ -854,25 +855,25 @@ void ldpmp_ts_structure_state_save(const ldpmp_ts_structure *ts, void *buf) {
   } else {
     memcpy(b, N_VGetArrayPointer(ts->y), ts->nf * ts->nk * sizeof(double));
   }
-  b += ts->nf * ts->nk;
+  b += ts->nf * ts->nk * sizeof(double);
   memcpy(b, ts->v_out, ts->next * sizeof(double));
-  b += ts->next;
+  b += ts->next * sizeof(double);
   memcpy(b, ts->g_out, ts->next * sizeof(double));
-  b += ts->next;
+  b += ts->next * sizeof(double);
   memcpy(b, ts->states_dmax, 3 * ts->nf * sizeof(double));
 }
 
 int ldpmp_ts_structure_state_load(ldpmp_ts_structure *ts, const void *buf) {
-  const double *b = buf;
-  ts->t = b[0];
-  ts->tcur = b[0];
-  b += 1;
+  const unsigned char *b = buf;
+  memcpy(&ts->t, b, sizeof(double));
+  ts->tcur = ts->t;
+  b += sizeof(double);
   memcpy(N_VGetArrayPointer(ts->y), b, ts->nf * ts->nk * sizeof(double));
-  b += ts->nf * ts->nk;
+  b += ts->nf * ts->nk * sizeof(double);
   memcpy(ts->v_out, b, ts->next * sizeof(double));
-  b += ts->next;
+  b += ts->next * sizeof(double);
   memcpy(ts->g_out, b, ts->next * sizeof(double));
-  b += ts->next;
+  b += ts->next * sizeof(double);
   memcpy(ts->states_dmax, b, 3 * ts->nf * sizeof(double));
   raw_counters c;
   cvode_counters(ts, &c);
