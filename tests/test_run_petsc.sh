@@ -48,13 +48,14 @@ fi
 # (external work, dissipated; relative to the final external work), and whether the cracked facet counts
 # differ
 diffs() {
-  awk -F, 'NR == FNR { if (FNR > 1) { f[FNR] = $4; we[FNR] = $5; di[FNR] = $8; cr[FNR] = $22;
+  awk -F, 'FNR == 1 { for (i = 1; i <= NF; i++) if ($i == "cracked_facets") c = i }
+    NR == FNR { if (FNR > 1) { f[FNR] = $4; we[FNR] = $5; di[FNR] = $8; cr[FNR] = $c;
       if ($4 * $4 > fm) fm = $4 * $4; if ($5 * $5 > wm) wm = $5 * $5; if ($8 * $8 > dm) dm = $8 * $8 }; next }
     FNR > 1 { rows++; d = ($4 - f[FNR]) ^ 2 / fm; if (d > wf) wf = d;
       d = ($5 - we[FNR]) ^ 2 / wm; if (d > we2) we2 = d;
       d = ($8 - di[FNR]) ^ 2 / wm; if (d > we2) we2 = d;
-      if ($22 != cr[FNR]) bad = 1 }
-    END { printf "%.2e %.2e %d\n", sqrt(wf), sqrt(we2), bad || rows == 0 }' "$1" "$2"
+      if ($c != cr[FNR]) bad = 1 }
+    END { printf "%.2e %.2e %d\n", sqrt(wf), sqrt(we2), bad || rows == 0 || !c }' "$1" "$2"
 }
 
 # the three cases on SuiteSparse (reference) and PETSc, solver.rtol 1e-9,
@@ -94,8 +95,9 @@ for case in elastic visco fracture; do
     ok $? "$case: petsc $pc = SuiteSparse: force to $1 (<= $ftol), energies to $2 (<= $etol), cracked facets equal $(head -c 160 "$w/err")"
   done
 done
-awk -F, 'END { exit !($22 > 0) }' "$w/out/ref_fracture/run.csv"
-ok $? "the fracture case cracks facets ($(awk -F, 'END { print $22 }' "$w/out/ref_fracture/run.csv"))"
+cracked() { awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "cracked_facets") c = i } END { print c ? $c : -1 }' "$1"; }
+[ "$(cracked "$w/out/ref_fracture/run.csv")" -gt 0 ]
+ok $? "the fracture case cracks facets ($(cracked "$w/out/ref_fracture/run.csv"))"
 
 # a Krylov method that cannot converge: every step is cut, then the run stops
 cfg kspfail "" - 'backend = "petsc"; max_cuts = 2; petsc = { ksp = "cg"; pc = "none"; max_iterations = 2; };' > "$w/kspfail.cfg"

@@ -254,11 +254,9 @@ void ldpmp_geometry_print_summary(FILE *f, const ldpmp_mesh *m,
           s->particle_count, s->particle_target);
   fprintf(f, "surface nodes       : %zu\n", s->surface_node_count);
   fprintf(f, "nodes               : %zu\n", m->node_count);
-  fprintf(f, "tetrahedra          : %zu (flat removed %zu, in %s removed "
-             "%zu)\n",
-          s->tet_count, s->flat_tets_removed,
-          sp->shape == LDPMP_SPECIMEN_ANCHOR ? "rod" : "notch",
-          s->outside_tets_removed);
+  fprintf(f, "tetrahedra          : %zu (flat removed %zu, outside the "
+             "specimen removed %zu)\n",
+          s->tet_count, s->flat_tets_removed, s->outside_tets_removed);
   fprintf(f, "facets              : %zu\n", s->facet_count);
   fprintf(f, "volume fraction     : %.4f achieved, %.4f target\n",
           s->achieved_fraction, s->target_fraction);
