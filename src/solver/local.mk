@@ -12,7 +12,8 @@ libldpmp_la_SOURCES += src/solver/bc.c src/solver/loading.c \
 	src/solver/control_indirect.c \
 	src/solver/ts_structure_cvode.c src/solver/ts_structure_nvector.c \
 	src/solver/ts_structure_model.c src/solver/ts_structure_impl.h \
-	src/solver/ts_structure_sunls.c src/solver/ts_structure_sunls.h
+	src/solver/ts_structure_sunls.c src/solver/ts_structure_sunls.h \
+	src/solver/ts_structure_backend.h
 if LDPMP_PETSC
 # the PETSc adapter, alone compiled with PETSc's and MPI's flags
 noinst_LTLIBRARIES += libldpmp_petsc.la

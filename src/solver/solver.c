@@ -360,18 +360,21 @@ void ldpmp_solver_set_monitor(ldpmp_solver *s, ldpmp_solver_monitor fn,
 /* The linear solver for the reduced pattern; the block layout (6 DOF per
    node, then per platen master, at their positions) is for the block-aware
    PETSc backend (rigid-body modes of the near-null space). */
-static int create_linsolve(ldpmp_solver *s) {
+int ldpmp_solver_linsolve_create_(const ldpmp_solver *s,
+                                  ldpmp_linsolve_kind kind,
+                                  const ldpmp_linsolve_petsc_options *petsc,
+                                  ldpmp_linsolve **out) {
   ldpmp_linsolve_config cfg;
   ldpmp_linsolve_config_defaults(&cfg);
   cfg.backend = s->opt.backend;
-  cfg.kind = s->opt.linear;
+  cfg.kind = kind;
   cfg.n = s->reduced_count;
   cfg.colptr = s->reduced_colptr;
   cfg.rowind = s->reduced_rowind;
-  cfg.backend_options = &s->opt.petsc;
+  cfg.backend_options = petsc ? petsc : &s->opt.petsc;
   if (s->opt.backend == LDPMP_LINSOLVE_BACKEND_SUITESPARSE ||
       s->ext_count % 6 != 0) {
-    return ldpmp_linsolve_create_from(NULL, &cfg, &s->ls);
+    return ldpmp_linsolve_create_from(NULL, &cfg, out);
   }
   const ldpmp_mesh *M = ldpmp_lattice_mesh(s->lat);
   size_t nb = s->ext_count / 6;
@@ -387,9 +390,13 @@ static int create_linsolve(ldpmp_solver *s) {
   cfg.block_count = nb;
   cfg.block_dof = s->reduced_ext;
   cfg.block_xyz = xyz;
-  int rc = ldpmp_linsolve_create_from(NULL, &cfg, &s->ls);
+  int rc = ldpmp_linsolve_create_from(NULL, &cfg, out);
   free(xyz);
   return rc;
+}
+
+static int create_linsolve(ldpmp_solver *s) {
+  return ldpmp_solver_linsolve_create_(s, s->opt.linear, NULL, &s->ls);
 }
 
 /* More than one rank: the lattice's elements follow the linear solver's

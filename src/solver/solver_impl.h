@@ -84,6 +84,15 @@ struct ldpmp_solver {
 void ldpmp_solver_expand_(const ldpmp_solver *s, const double *v, double *u);
 void ldpmp_solver_contract_(const ldpmp_solver *s, const double *f, double *g);
 int ldpmp_solver_factorize_(ldpmp_solver *s);
+/* A linear solver for the reduced pattern on the solver's backend
+   (solver.backend): SuiteSparse library @p kind, or PETSc KSP/PC with the
+   solver.petsc options @p petsc (NULL: the solver's) and the nodes' block
+   structure (then @p kind is not used). For the solver itself and the
+   structure integrator's matrices. */
+int ldpmp_solver_linsolve_create_(const ldpmp_solver *s,
+                                  ldpmp_linsolve_kind kind,
+                                  const ldpmp_linsolve_petsc_options *petsc,
+                                  ldpmp_linsolve **out);
 /* newton.c: the prescribed extended values at time t and the external
    force on extended DOF e (for src/solver/ts_structure_cvode.c) */
 void ldpmp_solver_set_prescribed_(const ldpmp_solver *s, double t, double *v);

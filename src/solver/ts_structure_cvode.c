@@ -14,10 +14,10 @@
 #include <string.h>
 
 #include <cvode/cvode.h>
-#include <nvector/nvector_serial.h>
 #include <sundials/sundials_types.h>
 #include <sunlinsol/sunlinsol_spgmr.h>
 
+#include "solver/ts_structure_backend.h"
 #include "solver/ts_structure_impl.h"
 #include "solver/ts_structure_sunls.h"
 
@@ -27,12 +27,33 @@ struct ts_structure_cvode {
   N_Vector y;
   N_Vector scratch; /* rates of a Jacobian evaluation, interpolated state */
   SUNLinearSolver LS;
+  const ts_structure_backend_ops *bk; /* vectors and linear solvers */
+  void *bkc;                          /* and its content */
 };
+
+/* the entries of a state vector (ts_structure_backend.h) */
+static sunrealtype *vdata(const ldpmp_ts_structure *ts, N_Vector v) {
+  return ts->cv->bk->vector_data(ts->cv->bkc, v);
+}
+
+static void vrelease(const ldpmp_ts_structure *ts, N_Vector v,
+                     sunrealtype *d) {
+  ts->cv->bk->vector_release(ts->cv->bkc, v, d);
+}
+
+/* rates of y into yd (scratch), with the preconditioner data if asked */
+static int rates(ldpmp_ts_structure *ts, sunrealtype t, N_Vector y,
+                 N_Vector yd, int want_prec) {
+  sunrealtype *a = vdata(ts, y), *b = vdata(ts, yd);
+  int rc = ts_structure_rates(ts, t, a, b, want_prec);
+  vrelease(ts, yd, b);
+  vrelease(ts, y, a);
+  return rc;
+}
 
 static int rhs_fn(sunrealtype t, N_Vector y, N_Vector ydot, void *user) {
   ldpmp_ts_structure *ts = user;
-  return ts_structure_rates(ts, t, N_VGetArrayPointer(y),
-                            N_VGetArrayPointer(ydot), 0);
+  return rates(ts, t, y, ydot, 0);
 }
 
 static int psetup_fn(sunrealtype t, N_Vector y, N_Vector fy,
@@ -47,8 +68,7 @@ static int psetup_fn(sunrealtype t, N_Vector y, N_Vector fy,
   /* the facet-local Jacobian at the equilibrium of (t, y); the rates are
      written to a scratch (fy is CVODE's and must not change) */
   (void)fy;
-  int rc = ts_structure_rates(ts, t, N_VGetArrayPointer(y),
-                              N_VGetArrayPointer(ts->cv->scratch), 1);
+  int rc = rates(ts, t, y, ts->cv->scratch, 1);
   *jcur = SUNTRUE;
   return rc;
 }
@@ -62,8 +82,7 @@ static int dsetup_fn(sunrealtype t, N_Vector y, N_Vector fy,
   (void)fy;
   *jcur = SUNFALSE;
   if (!jok || ts->ngamma == 0.0) {
-    int rc = ts_structure_rates(ts, t, N_VGetArrayPointer(y),
-                                N_VGetArrayPointer(ts->cv->scratch), 1);
+    int rc = rates(ts, t, y, ts->cv->scratch, 1);
     if (rc) {
       return rc;
     }
@@ -81,8 +100,11 @@ static int dsolve_fn(sunrealtype t, N_Vector y, N_Vector fy, N_Vector r,
   (void)fy;
   (void)delta;
   (void)lr;
-  return ts_structure_newton_solve(ts, gamma, N_VGetArrayPointer(r),
-                                   N_VGetArrayPointer(z));
+  sunrealtype *rd = vdata(ts, r), *zd = vdata(ts, z);
+  int rc = ts_structure_newton_solve(ts, gamma, rd, zd);
+  vrelease(ts, z, zd);
+  vrelease(ts, r, rd);
+  return rc;
 }
 
 /* z = (I - gamma J_local)^-1 r (ts_structure_model.c) */
@@ -94,8 +116,11 @@ static int psolve_fn(sunrealtype t, N_Vector y, N_Vector fy, N_Vector r,
   (void)fy;
   (void)delta;
   (void)lr;
-  ts_structure_precond_solve(user, gamma, N_VGetArrayPointer(r),
-                             N_VGetArrayPointer(z));
+  ldpmp_ts_structure *ts = user;
+  sunrealtype *rd = vdata(ts, r), *zd = vdata(ts, z);
+  ts_structure_precond_solve(ts, gamma, rd, zd);
+  vrelease(ts, z, zd);
+  vrelease(ts, r, rd);
   return 0;
 }
 
@@ -119,6 +144,9 @@ void ldpmp_ts_structure_destroy(ldpmp_ts_structure **pts) {
     }
     if (ts->cv->ctx) {
       SUNContext_Free(&ts->cv->ctx);
+    }
+    if (ts->cv->bk && ts->cv->bk->destroy) {
+      ts->cv->bk->destroy(ts->cv->bkc);
     }
     free(ts->cv);
   }
@@ -190,6 +218,8 @@ int ldpmp_ts_structure_create(ldpmp_solver *s,
     free(ts);
     return LDPMP_ERROR(LDPMP_ENOMEM, "structure integrator");
   }
+  /* vectors and linear solvers */
+  ts->cv->bk = ts_structure_backend_serial();
   ts->s = s;
   ts->lat = s->lat;
   ts->mesh = ldpmp_lattice_mesh(s->lat);
@@ -298,15 +328,18 @@ int ldpmp_ts_structure_create(ldpmp_solver *s,
   ldpmp_linear_kind lk = s->opt.linear == LDPMP_LINEAR_AUTO
                              ? LDPMP_LINEAR_CHOLMOD
                              : s->opt.linear;
-  rc = ldpmp_linsolve_create(lk, ts->nred, s->reduced_colptr, s->reduced_rowind, &ts->ls);
+  if (ts->cv->bk->create &&
+      (rc = ts->cv->bk->create(ts, &ts->cv->bkc)) != 0) {
+    goto fail;
+  }
+  rc = ts->cv->bk->linsolve_create(ts->cv->bkc, ts, lk, 1, &ts->ls);
   if (rc) {
     goto fail;
   }
   if (!ts->opt.krylov) {
     /* the Newton matrix: non-symmetric with the Eyring shift (LU) */
-    rc = ldpmp_linsolve_create(LDPMP_LINSOLVE_KLU, ts->nred,
-                               s->reduced_colptr, s->reduced_rowind,
-                               &ts->nls);
+    rc = ts->cv->bk->linsolve_create(ts->cv->bkc, ts, LDPMP_LINSOLVE_KLU, 0,
+                                     &ts->nls);
     if (rc) {
       goto fail;
     }
@@ -351,17 +384,12 @@ int ldpmp_ts_structure_create(ldpmp_solver *s,
     rc = LDPMP_ERROR(LDPMP_ENOMEM, "structure integrator: SUNContext");
     goto fail;
   }
-  ts->cv->y = N_VNew_Serial(ny, ts->cv->ctx);
+  ts->cv->y = ts->cv->bk->vector_create(ts->cv->bkc, (size_t)ny, ts->cv->ctx);
   if (!ts->cv->y) {
     rc = LDPMP_ERROR(LDPMP_ENOMEM, "structure integrator: %ld unknowns",
                      (long)ny);
     goto fail;
   }
-  N_VConst(0.0, ts->cv->y);
-  /* fused vector operations: fewer passes over the state in the predictor,
-     the corrector and Gram-Schmidt */
-  N_VEnableFusedOps_Serial(ts->cv->y, SUNTRUE);
-  ts_structure_nvector_kernels(ts->cv->y);
   ts->cv->scratch = N_VClone(ts->cv->y);
   if (!ts->cv->scratch) {
     rc = LDPMP_ERROR(LDPMP_ENOMEM, "structure integrator: %ld unknowns",
@@ -384,13 +412,14 @@ int ldpmp_ts_structure_create(ldpmp_solver *s,
       rc = LDPMP_ERROR(LDPMP_ENOMEM, "structure integrator");
       goto fail;
     }
-    double *a = N_VGetArrayPointer(av);
+    double *a = vdata(ts, av);
     for (size_t k = 0; k < nf; k++) {
       for (size_t i = 0; i < 3 * M; i++) {
         a[ts->nk * k + i] = ts->opt.atol;
       }
       a[ts->nk * k + 3 * M] = ts->opt.atol * ts->E_D * ts->strain_scale;
     }
+    vrelease(ts, av, a);
     int flag = CVodeSVtolerances(ts->cv->mem, ts->opt.rtol, av);
     N_VDestroy(av);
     CHECK_CV(flag, "CVodeSVtolerances");
@@ -543,8 +572,9 @@ int ldpmp_ts_structure_advance(ldpmp_ts_structure *ts, double t_out,
         break;
       }
       if (ts->boundaries && tret <= target) {
-        rc = ts_structure_check_range(ts, tret,
-                                      N_VGetArrayPointer(ts->cv->y));
+        sunrealtype *yd = vdata(ts, ts->cv->y);
+        rc = ts_structure_check_range(ts, tret, yd);
+        vrelease(ts, ts->cv->y, yd);
         if (rc) {
           return rc;
         }
@@ -569,10 +599,12 @@ int ldpmp_ts_structure_advance(ldpmp_ts_structure *ts, double t_out,
                            "CVodeGetDky at %g s: %s", target,
                            CVodeGetReturnFlagName(f2));
       }
-      rc = ts_structure_equilibrium(ts, target, N_VGetArrayPointer(yo));
+      sunrealtype *yd = vdata(ts, yo);
+      rc = ts_structure_equilibrium(ts, target, yd);
       if (rc == LDPMP_SUCCESS) {
-        ts_structure_build_states(ts, N_VGetArrayPointer(yo));
+        ts_structure_build_states(ts, yd);
       }
+      vrelease(ts, yo, yd);
       ts->tcur = tret;
       if (rc) {
         return rc;
@@ -602,12 +634,15 @@ int ldpmp_ts_structure_advance(ldpmp_ts_structure *ts, double t_out,
       }
     }
     if (tret >= t_out * (1.0 - 1e-15)) {
-      rc = ts_structure_equilibrium(ts, t_out,
-                                    N_VGetArrayPointer(ts->cv->y));
+      sunrealtype *yd = vdata(ts, ts->cv->y);
+      rc = ts_structure_equilibrium(ts, t_out, yd);
+      if (rc == LDPMP_SUCCESS) {
+        ts_structure_build_states(ts, yd);
+      }
+      vrelease(ts, ts->cv->y, yd);
       if (rc) {
         return rc;
       }
-      ts_structure_build_states(ts, N_VGetArrayPointer(ts->cv->y));
       break;
     }
   }
@@ -673,18 +708,18 @@ void ldpmp_ts_structure_state_save(const ldpmp_ts_structure *ts, void *buf) {
   memcpy(b, &ts->t, sizeof(double));
   b += sizeof(double);
   /* y at the last output time (CVODE may be past it: its interpolant) */
+  N_Vector yo = NULL, ys = ts->cv->y;
   if (ts->tcur > ts->t) {
-    N_Vector yo = N_VClone(ts->cv->y);
+    yo = N_VClone(ts->cv->y);
     if (yo && CVodeGetDky(ts->cv->mem, ts->t, 0, yo) >= 0) {
-      memcpy(b, N_VGetArrayPointer(yo), ts->nf * ts->nk * sizeof(double));
-    } else {
-      memcpy(b, N_VGetArrayPointer(ts->cv->y), ts->nf * ts->nk * sizeof(double));
+      ys = yo;
     }
-    if (yo) {
-      N_VDestroy(yo);
-    }
-  } else {
-    memcpy(b, N_VGetArrayPointer(ts->cv->y), ts->nf * ts->nk * sizeof(double));
+  }
+  sunrealtype *yd = vdata(ts, ys);
+  memcpy(b, yd, ts->nf * ts->nk * sizeof(double));
+  vrelease(ts, ys, yd);
+  if (yo) {
+    N_VDestroy(yo);
   }
   b += ts->nf * ts->nk * sizeof(double);
   memcpy(b, ts->v_out, ts->next * sizeof(double));
@@ -699,7 +734,9 @@ int ldpmp_ts_structure_state_load(ldpmp_ts_structure *ts, const void *buf) {
   memcpy(&ts->t, b, sizeof(double));
   ts->tcur = ts->t;
   b += sizeof(double);
-  memcpy(N_VGetArrayPointer(ts->cv->y), b, ts->nf * ts->nk * sizeof(double));
+  sunrealtype *yd = vdata(ts, ts->cv->y);
+  memcpy(yd, b, ts->nf * ts->nk * sizeof(double));
+  vrelease(ts, ts->cv->y, yd);
   b += ts->nf * ts->nk * sizeof(double);
   memcpy(ts->v_out, b, ts->next * sizeof(double));
   b += ts->next * sizeof(double);

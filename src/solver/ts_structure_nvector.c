@@ -20,6 +20,7 @@
 #include <sundials/sundials_config.h>
 #include <sundials/sundials_types.h>
 
+#include "solver/ts_structure_backend.h"
 #include "solver/ts_structure_impl.h"
 
 #if SUNDIALS_VERSION_MAJOR >= 7
@@ -245,4 +246,53 @@ void ts_structure_nvector_kernels(N_Vector v) {
   o->nvlinearcombination = k_linearcombination;
   o->nvscaleaddmulti = k_scaleaddmulti;
   o->nvdotprodmulti = k_dotprodmulti;
+}
+
+/* ------------------------------------------------------ serial backend */
+
+static N_Vector serial_create(void *content, size_t n, SUNContext ctx) {
+  (void)content;
+  N_Vector v = N_VNew_Serial((sunindextype)n, ctx);
+  if (v == NULL) {
+    return NULL;
+  }
+  N_VConst(0.0, v);
+  /* fused vector operations: fewer passes over the state in the predictor,
+     the corrector and Gram-Schmidt */
+  N_VEnableFusedOps_Serial(v, SUNTRUE);
+  ts_structure_nvector_kernels(v);
+  return v;
+}
+
+static sunrealtype *serial_data(void *content, N_Vector v) {
+  (void)content;
+  return N_VGetArrayPointer(v);
+}
+
+static void serial_release(void *content, N_Vector v, sunrealtype *data) {
+  (void)content;
+  (void)v;
+  (void)data;
+}
+
+static int serial_linsolve(void *content, const ldpmp_ts_structure *ts,
+                           ldpmp_linsolve_kind kind, int spd,
+                           ldpmp_linsolve **out) {
+  (void)content;
+  (void)spd;
+  const ldpmp_solver *s = ts->s;
+  return ldpmp_linsolve_create(kind, ts->nred, s->reduced_colptr,
+                               s->reduced_rowind, out);
+}
+
+static const ts_structure_backend_ops serial_ops = {
+    .name = "serial",
+    .vector_create = serial_create,
+    .vector_data = serial_data,
+    .vector_release = serial_release,
+    .linsolve_create = serial_linsolve,
+};
+
+const ts_structure_backend_ops *ts_structure_backend_serial(void) {
+  return &serial_ops;
 }
