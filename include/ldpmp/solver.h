@@ -101,6 +101,8 @@ void ldpmp_solver_accept(ldpmp_solver *s, double t1);
  *  outlive the solver): every solve on [t0, t1] first sets the facet law's
  *  shift factors from ldpmp_environment_step. */
 void ldpmp_solver_set_environment(ldpmp_solver *s, const ldpmp_environment *env);
+/** The environment set by ldpmp_solver_set_environment (NULL: none). */
+const ldpmp_environment *ldpmp_solver_environment(const ldpmp_solver *s);
 /** Observer of the Newton iterations of ldpmp_solver_solve and
  *  ldpmp_solver_solve_indirect: called after every iteration with its
  *  number within the solve (1-based) and the residual norm |R| (N) it

@@ -236,8 +236,10 @@ const ldpmp_key ldpmp_schema_run_solver[] = {
     {.name = "time_rtol", .type = LDPMP_KEY_REAL, .def = "1e-6",
      .range = "[1e-12, 0.1]",
      .doc = "relative tolerance of the error-controlled time integration "
-            "(time_integration = structure or adaptive; adaptive: per unit "
-            "of log time, on node translations and creep strains)"},
+            "(time_integration = structure or adaptive; adaptive: on the "
+            "creep strains per unit of log time, each Maxwell unit's part "
+            "over its memory min(t, tau), and on each step's node "
+            "translations)"},
     {.name = "time_atol", .type = LDPMP_KEY_REAL, .def = "0",
      .range = "[0, 1]",
      .doc = "absolute tolerance on the viscous (creep) strains (adaptive: "

@@ -12,6 +12,8 @@
 #include <string.h>
 
 #include "ldpmp/driver.h"
+#include "ldpmp/shift.h"
+#include "material/facet_model.h"
 
 #define NCOL 5
 
@@ -20,6 +22,8 @@ typedef struct {
   ldpmp_scheme_adaptive_options o;
   size_t ndof, nfacet;
   double *u1, *c1;  /* one-step solution: node DOFs, creep strains */
+  double *f1;       /* one-step solution per facet: eps_D (3), unit stresses */
+  size_t nmu;       /* most units of any material; f1's stride 3 + 3 nmu */
   void *state;      /* solver + lattice state at the step start */
   size_t solver_bytes, state_bytes;
   double *stops;    /* segment ends, increasing */
@@ -49,6 +53,7 @@ static void ad_destroy(void *content) {
   if (a) {
     free(a->u1);
     free(a->c1);
+    free(a->f1);
     free(a->state);
     free(a->stops);
     free(a);
@@ -77,12 +82,16 @@ static double next_stop(const adaptive *a, double t) {
 }
 
 /* end of a step of proposed size h from t towards stop: the stop itself
- * when it is within 5% more than h (no sliver step) */
+ * when it is within 5% more than h, half way to it when it is within 2h
+ * (no sliver step before the stop) */
 static double step_end(const adaptive *a, double t, double h, double stop) {
   if (a->o.max_step > 0.0) {
     h = fmin(h, a->o.max_step);
   }
-  return (t + 1.05 * h >= stop) ? stop : t + h;
+  if (t + 1.05 * h >= stop) {
+    return stop;
+  }
+  return t + 2.0 * h > stop ? t + 0.5 * (stop - t) : t + h;
 }
 
 static int ad_begin_step(void *content, long step, double t, double *t_end) {
@@ -103,25 +112,75 @@ static int ad_begin_step(void *content, long step, double t, double *t_end) {
   return LDPMP_SUCCESS;
 }
 
-static void copy_creep(const adaptive *a, double *c) {
+static void copy_creep(const adaptive *a, double *c, double *f) {
   const ldpmp_facet_state *st =
       ldpmp_lattice_states(ldpmp_solver_lattice(a->s));
+  const size_t stride = 3 + 3 * a->nmu;
   for (size_t k = 0; k < a->nfacet; k++) {
     memcpy(c + 3 * k, st[k].eps_creep, 3 * sizeof(double));
+    memcpy(f + stride * k, st[k].eps_old + 1, 3 * sizeof(double));
+    memcpy(f + stride * k + 3, st[k].sig_mu, 3 * a->nmu * sizeof(double));
+  }
+}
+
+/* The weighted creep-strain difference of one facet (3 components) over
+ * the step [t1 - h, t1]: unit mu's own part (E_mu lambda_mu de - ds_mu) /
+ * E_D, de the deviatoric strain difference, ds_mu the unit stress
+ * difference, lambda_mu = (1 - exp(-x))/x with x = h / tau_mu (the part
+ * of ds_mu a strain difference de at the step end explains, Eq. 15), over
+ * the unit's memory w_mu = min(1, h / min(t1, tau_mu)), tau_mu =
+ * theta_mu a_sigma / rate (rate: the environment's, 1 without); Sigma_mu
+ * of those; docs/formulation.md, "Adaptive global step" */
+static void facet_creep_error(const ldpmp_material *m, double rate,
+                              double sigma_D0, const ldpmp_facet_state *st,
+                              const double *f1, double h, double t1,
+                              double e[3]) {
+  double de[3], g = rate;
+  e[0] = e[1] = e[2] = 0.0;
+  if (m->chain_count == 0) {
+    return;
+  }
+  for (int c = 0; c < 3; c++) {
+    de[c] = st->eps_old[1 + c] - f1[c];
+  }
+  if (isfinite(sigma_D0)) {
+    const double x = ldpmp_model_norm3(st->sig_D_eff) / sigma_D0;
+    const double gs = ldpmp_model_inv_shift(x);
+    g *= isfinite(gs) ? gs : 1.0;
+  }
+  for (size_t mu = 0; mu < m->chain_count; mu++) {
+    const double tau = m->chain[mu].theta_mu / g, x = h / tau;
+    const double lam = x > 1e-6 ? -expm1(-x) / x : 1.0 - 0.5 * x;
+    const double w = fmin(1.0, h / fmin(t1, tau));
+    const double Em = m->chain[mu].E_mu * lam;
+    for (int c = 0; c < 3; c++) {
+      const double ds = st->sig_mu[mu][c] - f1[3 + 3 * mu + (size_t)c];
+      e[c] += (Em * de[c] - ds) / (m->E_D * w);
+    }
   }
 }
 
 /* E: the difference of the committed (two half steps) and the one-step
- * solution, root-mean-square over the node translations (against their
- * root-mean-square) and over every facet's creep strains (against the
- * root-mean-square facet strain, of which they are a part), the larger of
- * the two, over (2^p - 1) (the share of the half steps' own error in the
- * difference, p the scheme's order) and per unit of log time
- * w = min(1, h / t1); docs/formulation.md, "Adaptive global step" */
-static double error_norm(adaptive *a, double h, double t1) {
+ * solution, the larger of E_u (root-mean-square over the node
+ * translations, against their root-mean-square: this step's own error of
+ * the displacement, an image of the state's errors) and E_c (root-mean-
+ * square over every facet's weighted creep-strain differences,
+ * facet_creep_error, against the root-mean-square facet strain, of which
+ * the creep strains are a part: the errors that persist), over (2^p - 1)
+ * (the share of the half steps' own error in the difference, p the
+ * scheme's order); docs/formulation.md, "Adaptive global step" */
+static double error_norm(adaptive *a, double t0, double t1) {
+  const double h = t1 - t0;
+  ldpmp_lattice *lat = ldpmp_solver_lattice(a->s);
   const double *u = ldpmp_solver_displacement(a->s);
-  const ldpmp_facet_state *st =
-      ldpmp_lattice_states(ldpmp_solver_lattice(a->s));
+  const ldpmp_facet_state *st = ldpmp_lattice_states(lat);
+  const ldpmp_environment *env = ldpmp_solver_environment(a->s);
+  const size_t nmat = ldpmp_lattice_material_count(lat);
+  const size_t stride = 3 + 3 * a->nmu;
+  double rate = 1.0, sD0_env = NAN;
+  if (env != NULL && ldpmp_environment_step(env, t0, t1, &rate, &sD0_env)) {
+    rate = 1.0; /* the solve itself has just used it: not reached */
+  }
   double eu = 0.0, ec = 0.0, su = 0.0, yu = 0.0, sc = 0.0, ye = 0.0;
   size_t nu = 0;
   for (size_t i = 0; i < a->ndof; i++) {
@@ -134,10 +193,16 @@ static double error_norm(adaptive *a, double h, double t1) {
     }
   }
   for (size_t k = 0; k < a->nfacet; k++) {
+    const size_t mi = nmat > 1 ? ldpmp_lattice_facet_material(lat, k) : 0;
+    const ldpmp_material *m = ldpmp_lattice_material_at(lat, mi);
+    /* with several materials each keeps its own sigma_D0
+     * (ldpmp_lattice_set_environment) */
+    const double sD0 = (env != NULL && nmat == 1) ? sD0_env : m->sigma_D0;
+    double e[3];
+    facet_creep_error(m, rate, sD0, st + k, a->f1 + stride * k, h, t1, e);
     for (int c = 0; c < 3; c++) {
-      const double d = st[k].eps_creep[c] - a->c1[3 * k + (size_t)c];
-      ec = fmax(ec, fabs(d));
-      sc += d * d;
+      ec = fmax(ec, fabs(st[k].eps_creep[c] - a->c1[3 * k + (size_t)c]));
+      sc += e[c] * e[c];
     }
     for (int c = 0; c < 4; c++) {
       ye += st[k].eps_old[c] * st[k].eps_old[c];
@@ -145,16 +210,19 @@ static double error_norm(adaptive *a, double h, double t1) {
   }
   const double n_u = (double)(nu > 0 ? nu : 1);
   const double n_f = (double)(a->nfacet > 0 ? a->nfacet : 1);
-  const double Eu = sqrt(su / n_u) / (a->atol_u + a->o.rtol * sqrt(yu / n_u));
+  const double p = (double)((1 << a->order) - 1);
+  const double Eu =
+      sqrt(su / n_u) / (a->atol_u + a->o.rtol * sqrt(yu / n_u)) / p;
   const double Ec = sqrt(sc / (3.0 * n_f)) /
-                    (a->atol_c + a->o.rtol * sqrt(ye / (4.0 * n_f)));
-  const double w = fmin(1.0, h / t1);
-  const double E = fmax(Eu, Ec) / (w * (double)((1 << a->order) - 1));
+                    (a->atol_c + a->o.rtol * sqrt(ye / (4.0 * n_f))) / p;
+  const double E = fmax(Eu, Ec);
   if (E <= 1.0) { /* the columns report accepted steps */
     a->col[0] = fmax(a->col[0], E);
     a->col[1] = fmax(a->col[1], eu);
     a->col[2] = fmax(a->col[2], ec);
   }
+  ldpmp_log_debug("adaptive: t = %.6g s, h/t = %.3g: E_u %.3g, E_c %.3g", t1,
+                  h / t1, Eu, Ec);
   return E;
 }
 
@@ -215,7 +283,7 @@ static int attempt(adaptive *a, double t, double t1, ldpmp_scheme_step_info *inf
   int rc = solve_accept(a, t, t1, inf);
   if (rc == LDPMP_SUCCESS) {
     memcpy(a->u1, ldpmp_solver_displacement(a->s), a->ndof * sizeof(double));
-    copy_creep(a, a->c1);
+    copy_creep(a, a->c1, a->f1);
     load(a);
     const double tm = t + 0.5 * (t1 - t);
     rc = solve_accept(a, t, tm, inf);
@@ -249,7 +317,7 @@ static int ad_advance(void *content, ldpmp_solver *solver, double T0,
       load(a);
       return rc;
     }
-    E = rc == LDPMP_SUCCESS ? error_norm(a, h, t1) : INFINITY;
+    E = rc == LDPMP_SUCCESS ? error_norm(a, t, t1) : INFINITY;
     if (E <= 1.0) {
       /* accept: PI controller (Gustafsson) in log time. E is of order p
        * in rho = h / t1 (the step in units of log time), so rho is what
@@ -388,6 +456,10 @@ int ldpmp_scheme_adaptive_create(ldpmp_solver *solver,
   }
   ldpmp_solver_sizes(solver, &a->ndof, NULL);
   a->nfacet = M->facet_count;
+  for (size_t m = 0; m < ldpmp_lattice_material_count(lat); m++) {
+    const size_t n = ldpmp_lattice_material_at(lat, m)->chain_count;
+    a->nmu = n > a->nmu ? n : a->nmu;
+  }
   const double L = fmax(M->specimen.size[0],
                         fmax(M->specimen.size[1], M->specimen.size[2]));
   a->atol_c = o->atol > 0.0 ? o->atol : 1e-4 * o->rtol;
@@ -396,9 +468,10 @@ int ldpmp_scheme_adaptive_create(ldpmp_solver *solver,
   a->state_bytes = a->solver_bytes + ldpmp_lattice_state_bytes(lat);
   a->u1 = malloc((a->ndof + 1) * sizeof(double));
   a->c1 = malloc((3 * a->nfacet + 1) * sizeof(double));
+  a->f1 = malloc(((3 + 3 * a->nmu) * a->nfacet + 1) * sizeof(double));
   a->state = malloc(a->state_bytes + 1);
   a->stops = malloc((ld->segment_count + 1) * sizeof(double));
-  if (!a->u1 || !a->c1 || !a->state || !a->stops) {
+  if (!a->u1 || !a->c1 || !a->f1 || !a->state || !a->stops) {
     ad_destroy(a);
     return LDPMP_ERROR(LDPMP_ENOMEM, "adaptive: out of memory");
   }

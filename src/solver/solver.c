@@ -422,6 +422,9 @@ void ldpmp_solver_set_environment(ldpmp_solver *s,
                                   const ldpmp_environment *env) {
   s->env = env;
 }
+const ldpmp_environment *ldpmp_solver_environment(const ldpmp_solver *s) {
+  return s->env;
+}
 
 int ldpmp_solver_apply_environment(ldpmp_solver *s, double t0, double t1) {
   double g, sD0;

@@ -8,9 +8,10 @@
  * max over the output times 1, 10, .., 1e9 s of |u - u_ref| over
  * max |u_ref|. Checks: error within [0.1, 10] rtol at every rtol (linear
  * 1e-3 .. 1e-7, Eyring 1e-3 .. 1e-6; quick: one decade less; 1e-2 run and
- * reported, not checked), steps per decade (accepted
- * steps in each decade 1..1e9 s) within a factor 4 of each other at the
- * tightest rtol. Writes runs.csv and steps.csv. See README.md. */
+ * reported, not checked); cost per decade at the tightest rtol (accepted
+ * steps in each decade 1..1e9 s): the busiest decade at most 4x the median
+ * decade, and the last three decades at most 3x the first three (study
+ * 12's growth check). Writes runs.csv and steps.csv. See README.md. */
 #define _POSIX_C_SOURCE 200809L /* clock_gettime in vcommon.h */
 #include "../common/vcommon.h"
 #include "../common/vstructure.h"
@@ -132,7 +133,7 @@ static void study(const ldpmp_mesh *M, int eyring, FILE *runs, FILE *steps) {
   snprintf(what, sizeof what, "%s: reference against the Richardson "
            "extrapolation of the grids, / tightest rtol", lab);
   vc_check_le(what, er / rt[nr - 1], 0.1);
-  double lo = INFINITY, hi = 0.0, spread = 0.0;
+  double lo = INFINITY, hi = 0.0, busy = 0.0, growth = 0.0;
   for (int k = -1; k < nr; k++) {
     vs_result a;
     long rej = 0;
@@ -149,13 +150,29 @@ static void study(const ldpmp_mesh *M, int eyring, FILE *runs, FILE *steps) {
       hi = fmax(hi, e / rt[k]);
     }
     long mn = a.steps_decade[1], mx = a.steps_decade[1];
+    long sorted[VS_DECADES];
     for (int j = 1; j <= VS_DECADES; j++) {
       mn = a.steps_decade[j] < mn ? a.steps_decade[j] : mn;
       mx = a.steps_decade[j] > mx ? a.steps_decade[j] : mx;
       fprintf(steps, "%s,%g,%d,%ld\n", lab, rt[k], j, a.steps_decade[j]);
+      /* insertion sort, for the median */
+      int i = j - 1;
+      while (i > 0 && sorted[i - 1] > a.steps_decade[j]) {
+        sorted[i] = sorted[i - 1];
+        i--;
+      }
+      sorted[i] = a.steps_decade[j];
     }
     if (k == nr - 1) {
-      spread = (double)mx / (double)(mn > 0 ? mn : 1);
+      const long med = sorted[VS_DECADES / 2];
+      const long *sd = a.steps_decade;
+      busy = (double)mx / (double)(med > 0 ? med : 1);
+      growth = (double)(sd[VS_DECADES - 2] + sd[VS_DECADES - 1] +
+                        sd[VS_DECADES]) /
+               (double)(sd[1] + sd[2] + sd[3] > 0 ? sd[1] + sd[2] + sd[3] : 1);
+      vc_note("%s: rtol %.0e: steps per decade %ld .. %ld, median %ld: "
+              "busiest / quietest %.3g (reported, not checked: README)",
+              lab, rt[k], mn, mx, med, (double)mx / (double)(mn > 0 ? mn : 1));
     }
     fprintf(runs, "%s,adaptive,%g,%.6e,%ld,%ld,%.4f,%ld\n", lab, rt[k], e,
             a.steps, a.facet_evals, a.cpu, rej);
@@ -169,9 +186,12 @@ static void study(const ldpmp_mesh *M, int eyring, FILE *runs, FILE *steps) {
   snprintf(what, sizeof what, "%s: error/rtol over rtol %.0e .. %.0e, largest",
            lab, rt[0], rt[nr - 1]);
   vc_check_range(what, hi, 0.1, 10.0);
-  snprintf(what, sizeof what, "%s: steps per decade 1..1e9 s, max/min (rtol "
-           "%.0e)", lab, rt[nr - 1]);
-  vc_check_le(what, spread, 4.0);
+  snprintf(what, sizeof what, "%s: steps per decade 1..1e9 s, busiest / "
+           "median decade (rtol %.0e)", lab, rt[nr - 1]);
+  vc_check_le(what, busy, 4.0);
+  snprintf(what, sizeof what, "%s: steps per decade, last three / first "
+           "three decades (rtol %.0e)", lab, rt[nr - 1]);
+  vc_check_le(what, growth, 3.0);
 }
 
 int main(int argc, char **argv) {
