@@ -14,7 +14,9 @@ run.json's "kind", else guessed from the histories in run.csv. Written:
                     log time; bending: load against load-point displacement;
                     multiaxial: every channel
                     with `ldpmp run --error-estimate`, creep and relaxation
-                    curves carry the estimated global error as a band
+                    curves carry the estimated global error as a band, and
+                    a panel below shows that band around zero (at tight
+                    tolerances it is thinner than the curve's line)
   compliance.png    creep: J(t) = eps(t)/sigma (1/GPa) against log time
   modulus.png       relaxation: E_rel(t) = sigma(t)/eps (GPa) against log time
   damage.png        cracked facets (count, area) and the largest crack
@@ -136,15 +138,24 @@ def load_displacement(plt, cols, chans, title):
     return fig
 
 
-def error_band(ax, cols, c, kind, y, t, keep, div, k):
-    """`ldpmp run --error-estimate`: the estimated global error of the
-    plotted quantity (global_error_* columns) as a band y +- |error|."""
-    np = L.np
+def error_column(cols, c, kind):
+    """the global_error_* column of channel @p c (--error-estimate), or None"""
     unit = ("rad" if c["rot"] else "m") if kind == "creep" else \
         ("N_m" if c["rot"] else "N")
     col = "global_error_%s_%s" % (c["name"], unit)
-    if col not in cols:
-        return
+    return col if col in cols else None
+
+
+def error_band(ax, cols, c, kind, y, t, keep, div, k, ax_err=None):
+    """`ldpmp run --error-estimate`: the estimated global error of the
+    plotted quantity (global_error_* columns) as a band y +- |error|, and,
+    since at tight tolerances that band is thinner than the line, the band
+    -|error| .. +|error| itself on @p ax_err (same units). Returns the
+    largest error over the value, or None without the column."""
+    np = L.np
+    col = error_column(cols, c, kind)
+    if col is None:
+        return None
     raw = cols[c["disp"] if kind == "creep" else c["force"]]
     # the plotted quantity is linear in the raw one (strain = disp/length,
     # stress = force/area, or a unit change)
@@ -157,6 +168,12 @@ def error_band(ax, cols, c, kind, y, t, keep, div, k):
     ax.fill_between(t[keep] / div, (y - e)[keep], (y + e)[keep],
                     color="C%d" % k, alpha=0.3, lw=0,
                     label="estimated error (up to %.1e of the value)" % rel)
+    if ax_err is not None:
+        ax_err.fill_between(t[keep] / div, -e[keep], e[keep],
+                            color="C%d" % k, alpha=0.3, lw=0)
+        ax_err.plot(t[keep] / div, (cols[col] * scale)[keep], "-", lw=0.8,
+                    color="C%d" % k)
+    return rel
 
 
 def hold_figures(plt, cols, chans, kind):
@@ -166,9 +183,16 @@ def hold_figures(plt, cols, chans, kind):
     keep = t > 0
     div, unit = L.time_unit(t.max())
     figs = []
-    fig, ax = plt.subplots(figsize=(6.4, 4.4), dpi=120)
+    ax_err = None
+    if any(error_column(cols, c, kind) for c in chans):
+        fig, (ax, ax_err) = plt.subplots(
+            2, 1, sharex=True, figsize=(6.4, 5.6), dpi=120,
+            gridspec_kw={"height_ratios": [3, 1.3]})
+    else:
+        fig, ax = plt.subplots(figsize=(6.4, 4.4), dpi=120)
     fig2, ax2 = plt.subplots(figsize=(6.4, 4.4), dpi=120)
     have2 = False
+    rels = []
     for k, c in enumerate(chans):
         d, f = cols[c["disp"]], cols[c["force"]]
         sign = -1.0 if f[np.argmax(np.abs(f))] < 0 else 1.0
@@ -185,8 +209,12 @@ def hold_figures(plt, cols, chans, kind):
                 y, yl = sign * 1e-3 * f, "force (kN)"
         ax.semilogx(t[keep] / div, y[keep], "o-", ms=3, lw=1.2,
                     color="C%d" % k, label=lab)
-        error_band(ax, cols, c, kind, y, t, keep, div, k)
+        rel = error_band(ax, cols, c, kind, y, t, keep, div, k, ax_err)
+        if rel is not None:
+            rels.append(rel)
         ax.set_ylabel(("creep " if kind == "creep" else "relaxing ") + yl)
+        if ax_err is not None:
+            ax_err.set_ylabel("estimated\nerror " + yl[yl.rfind("("):])
         if c["stress"] and c["strain"]:
             s, e = cols[c["stress"]], cols[c["strain"]]
             ok = keep & (np.abs(s) > 0) & (np.abs(e) > 0)
@@ -197,9 +225,19 @@ def hold_figures(plt, cols, chans, kind):
                 ax2.semilogx(t[ok] / div, 1e-9 * s[ok] / e[ok], "o-", ms=3,
                              color="C%d" % k, label=lab)
             have2 = True
-    ax.set_xlabel("time (%s, log scale)" % unit)
+    ax.set_xlabel("" if ax_err is not None else
+                  "time (%s, log scale)" % unit)
     ax.set_title("Creep under constant load" if kind == "creep"
                  else "Relaxation under held displacement")
+    if ax_err is not None:
+        # the figure's record keeps the main axes first (ax[0]); the error
+        # panel says the largest error over the value in its title
+        ax_err.set_xlabel("time (%s, log scale)" % unit)
+        ax_err.set_title("estimated global error (--error-estimate): up to "
+                         "%.1e of the value" % max(rels + [0.0]), fontsize=8)
+        ax_err.axhline(0.0, color="0.5", lw=0.6)
+        ax_err.grid(True, which="both", alpha=0.3)
+        ax_err.ticklabel_format(axis="y", style="sci", scilimits=(-2, 3))
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=8)
     fig.tight_layout()

@@ -5,7 +5,8 @@
 # its tolerance of that fine grid with every accepted step's local error at
 # most 1, the error columns of the structure scheme (and CVODE's local error
 # estimate per row, at most 1), a restart of an
-# adaptive run with the error estimate bit for bit, and the input checks.
+# adaptive run with the error estimate bit for bit, the creep plot's error
+# band and panel, and the input checks.
 n=0; failed=0
 ok() { n=$((n+1)); if [ "$1" -eq 0 ]; then echo "ok $n - $2"; else echo "not ok $n - $2"; failed=$((failed+1)); fi; }
 : "${LDPMP:=./ldpmp}"
@@ -30,7 +31,7 @@ solver = { rtol = 1e-10; $2 };
 output = { name = "$1"; directory = "$w/out"; vtk_every = 0; checkpoint_every = 4; plot = false; };
 CFG
 }
-echo "1..7"
+echo "1..8"
 # grid of 6 hold steps (growth 2) and the nested grid 20x finer
 cfg g '' 1 6 2.0 > "$w/g.cfg"
 cfg f '' 20 120 1.035264923841377 > "$w/f.cfg"
@@ -90,6 +91,38 @@ PY
 ); rp=$?
 [ $rca -eq 0 ] && [ $rp -eq 0 ]
 ok $? "adaptive run at time_rtol 1e-3: $res"
+
+# the creep plot of that run: the estimated global error as a band on the
+# curve and, since at this tolerance that band is thinner than the line, in
+# a panel of its own whose title gives the largest error over the value
+# (recomputed here from run.csv)
+PY=${PYTHON_VTK:-}
+if [ -n "$PY" ] && "$PY" -c "import matplotlib, numpy" 2>/dev/null; then
+  "$PY" "$top_srcdir/scripts/plot_run.py" "$w/out/a" --out "$w/plot_a" >"$w/plot.log" 2>&1; rcp=$?
+  res=$("$PY" - "$top_srcdir/scripts" "$w/plot_a/curve.png" "$w/out/a/run.csv" <<'PY'
+import csv, sys
+sys.path.insert(0, sys.argv[1])
+import ldpmp_plotlib as L
+m = L.png_axes(sys.argv[2])
+ax = [a for a in m["axes"] if "xlabel" in a]
+rows = [r for r in csv.DictReader(open(sys.argv[3])) if float(r["time"]) > 0]
+rel = max(abs(float(r["global_error_top_uz_m"]) / float(r["top_uz_disp_m"]))
+          for r in rows if float(r["top_uz_disp_m"]) != 0)
+want = "up to %.1e of the value" % rel
+ok = (m["kind"] == "creep" and len(ax) == 2 and rel > 0 and
+      ax[0]["ylabel"] == "creep nominal strain (-)" and
+      ax[1]["xscale"] == "log" and "estimated" in ax[1]["ylabel"] and
+      want in ax[1]["title"])
+print("error panel '%s', largest error %.2e of the value" %
+      (ax[1]["title"] if len(ax) > 1 else "missing", rel))
+sys.exit(0 if ok else 1)
+PY
+); rp=$?
+  [ $rcp -eq 0 ] && [ $rp -eq 0 ]
+  ok $? "creep plot of the adaptive run with --error-estimate: $res"
+else
+  n=$((n+1)); echo "ok $n # SKIP no Python with matplotlib (PYTHON_VTK)"
+fi
 
 # restart with the error estimate continues bit for bit
 cp "$w/out/a/run.csv" "$w/a_full.csv"
