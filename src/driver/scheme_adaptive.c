@@ -3,8 +3,9 @@
  * @brief Time-stepping scheme "adaptive": the global step of the paper's
  *        scheme (either facet integrator) chosen from an estimate of its
  *        local error. Step doubling (one step h against two of h/2 from
- *        the same restored state), an error per unit of log time, accept/
- *        reject and a PI step controller; docs/formulation.md, "Adaptive
+ *        the same restored state), each Maxwell unit's error per unit
+ *        of its memory (log time until it relaxes), accept/reject and a
+ *        PI step controller in log time; docs/formulation.md, "Adaptive
  *        global step". SI units.
  */
 #include <math.h>
@@ -166,7 +167,8 @@ static void facet_creep_error(const ldpmp_material *m, double rate,
  * the displacement, an image of the state's errors) and E_c (root-mean-
  * square over every facet's weighted creep-strain differences,
  * facet_creep_error, against the root-mean-square facet strain, of which
- * the creep strains are a part: the errors that persist), over (2^p - 1)
+ * the creep strains are a part: the errors that persist; E_u per unit of
+ * log time once a facet is damaged or compacted), over (2^p - 1)
  * (the share of the half steps' own error in the difference, p the
  * scheme's order); docs/formulation.md, "Adaptive global step" */
 static double error_norm(adaptive *a, double t0, double t1) {
@@ -183,6 +185,7 @@ static double error_norm(adaptive *a, double t0, double t1) {
   }
   double eu = 0.0, ec = 0.0, su = 0.0, yu = 0.0, sc = 0.0, ye = 0.0;
   size_t nu = 0;
+  int irreversible = 0; /* a facet damaged or compacted */
   for (size_t i = 0; i < a->ndof; i++) {
     if (i % 6 < 3) { /* translations; rotations: see the header */
       const double d = u[i] - a->u1[i];
@@ -207,12 +210,17 @@ static double error_norm(adaptive *a, double t0, double t1) {
     for (int c = 0; c < 4; c++) {
       ye += st[k].eps_old[c] * st[k].eps_old[c];
     }
+    irreversible |= st[k].damage > 0.0 || st[k].compacted;
   }
   const double n_u = (double)(nu > 0 ? nu : 1);
   const double n_f = (double)(a->nfacet > 0 ? a->nfacet : 1);
   const double p = (double)((1 << a->order) - 1);
+  /* the displacement's difference persists through irreversible facet
+   * states (damage, compaction), not only through the units: then it is
+   * measured per unit of log time, like a unit that has not relaxed */
+  const double wu = irreversible ? fmin(1.0, h / t1) : 1.0;
   const double Eu =
-      sqrt(su / n_u) / (a->atol_u + a->o.rtol * sqrt(yu / n_u)) / p;
+      sqrt(su / n_u) / (a->atol_u + a->o.rtol * sqrt(yu / n_u)) / (p * wu);
   const double Ec = sqrt(sc / (3.0 * n_f)) /
                     (a->atol_c + a->o.rtol * sqrt(ye / (4.0 * n_f))) / p;
   const double E = fmax(Eu, Ec);
