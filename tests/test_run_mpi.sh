@@ -4,8 +4,10 @@
 # one-process results to the solver tolerance; a Krylov solve that does not
 # converge on 2 ranks cuts the step and then stops both ranks (exit 1,
 # named, no hang); what is not distributed yet is refused with exit 2;
-# rank 0 alone writes the run's folder and the other rank leaves nothing
-# behind. SKIP (not PASS) without PETSc/MPI in the build or without mpiexec.
+# rank 0 alone writes the run's folder (the frames hold every rank's
+# facets) and the other rank leaves nothing behind; restart on 2 ranks is
+# bit-exact, and checkpoints move between 1 and 2 ranks within the
+# tolerance. SKIP (not PASS) without PETSc/MPI in the build or without mpiexec.
 : "${LDPMP:=./ldpmp}"
 if [ "${LDPMP_HAVE_PETSC:-yes}" = no ]; then
   echo "1..0 # SKIP ldpmp built without PETSc/MPI"; exit 0
@@ -122,6 +124,75 @@ set -- $(diffs "$w/out/p1_creep/run.csv" "$w/out/rs_creep/run.csv" 2>/dev/null) 
 awk -v f="$1" -v e="$2" -v c="$3" -v r=$rc -v r1=$rc1 'BEGIN { exit !(r1 == 0 && r == 0 && c == 0 && f + 0 <= 1e-6 && e + 0 <= 1e-6) }'
 ok $? "creep stopped at step 4 on 2 ranks, restarted on one = one process: displacement and force to $1, energies to $2 (<= 1e-6; exit $rc1, $rc) $(head -c 200 "$w/err")"
 
+# restart on the same P is bit-exact: the fracture run (MUMPS; crack
+# exclusion, damage) and the creep run stopped after step 4 on 2 ranks
+# (checkpoint gathered by rank 0) and continued on 2 ranks give the
+# uninterrupted 2-rank run's run.csv, every column but the timings
+untimed() {
+  awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) keep[i] = $i !~ /_seconds$/ }
+           { s = ""; for (i = 1; i <= NF; i++) if (keep[i]) s = s $i ","; print s }' "$1"
+}
+for case in fracture creep; do
+  case $case in
+    creep) mat=$VISCO; ch=$CREEP; ksp=$KSP ;;
+    fracture) mat="$VISCO $FRAC"; ch=$TENSION; ksp='petsc = { rtol = 1e-11; pc = "mumps"; };' ;;
+  esac
+  cfg rs2_$case "$mat" "$ch" "$ksp" 0 1 > "$w/rs2_$case.cfg"
+  mpirun2 -q run --stop-after 4 "$w/rs2_$case.cfg" >/dev/null 2>"$w/err"; rc1=$?
+  mpirun2 -q run --restart "$w/rs2_$case.cfg" >/dev/null 2>>"$w/err"; rc=$?
+  untimed "$w/out/p2_$case/run.csv" > "$w/a.csv"
+  untimed "$w/out/rs2_$case/run.csv" > "$w/b.csv"
+  [ $rc1 -eq 0 ] && [ $rc -eq 0 ] && [ "$(wc -l < "$w/b.csv")" -eq 9 ] && cmp -s "$w/a.csv" "$w/b.csv"
+  ok $? "$case stopped at step 4 on 2 ranks, restarted on 2 = the uninterrupted 2-rank run, bit for bit (exit $rc1, $rc; $(diff "$w/a.csv" "$w/b.csv" | head -3 | cut -c1-160)) $(head -c 200 "$w/err")"
+done
+[ "$(cracked "$w/out/rs2_fracture/run.csv")" -gt 0 ]
+ok $? "the restarted fracture run cracks facets"
+
+# a one-process checkpoint continues on 2 ranks: creep stopped at step 4
+# on one process, restarted on 2 = the one-process run to the tolerance
+cfg rs1_creep "$VISCO" "$CREEP" "$KSP" 0 1 > "$w/rs1_creep.cfg"
+"$LDPMP" -q run --stop-after 4 "$w/rs1_creep.cfg" 2>"$w/err"; rc1=$?
+mpirun2 -q run --restart "$w/rs1_creep.cfg" >/dev/null 2>>"$w/err"; rc=$?
+set -- $(diffs "$w/out/p1_creep/run.csv" "$w/out/rs1_creep/run.csv" 2>/dev/null) x x 1
+awk -v f="$1" -v e="$2" -v c="$3" -v r=$rc -v r1=$rc1 'BEGIN { exit !(r1 == 0 && r == 0 && c == 0 && f + 0 <= 1e-6 && e + 0 <= 1e-6) }'
+ok $? "creep stopped at step 4 on one process, restarted on 2 ranks = one process: displacement and force to $1, energies to $2 (<= 1e-6; exit $rc1, $rc) $(head -c 200 "$w/err")"
+
+# the frames rank 0 writes hold every rank's facets (gathered at output
+# times): the last facet frame of the 2-rank fracture run = the
+# one-process one (damage, crack opening, normal stress) to the
+# tolerance, relative to each field's largest value
+PY=${PYTHON:-python3}
+if command -v "$PY" >/dev/null 2>&1; then
+  r=$("$PY" - "$w/out/p1_fracture/facets_000008.vtu" "$w/out/p2_fracture/facets_000008.vtu" <<'PYEOF'
+import re, struct, sys
+def arrays(path):
+    b = open(path, 'rb').read()
+    head, data = b.split(b'<AppendedData encoding="raw">', 1)
+    data = data[data.index(b'_') + 1:]
+    out = {}
+    for m in re.finditer(rb'<DataArray type="Float64" Name="([^"]+)"[^>]*offset="(\d+)"', head):
+        off = int(m.group(2))
+        n = struct.unpack_from('<Q', data, off)[0] // 8
+        out[m.group(1).decode()] = struct.unpack_from('<%dd' % n, data, off + 8)
+    return out
+a, b = arrays(sys.argv[1]), arrays(sys.argv[2])
+worst = 0.0
+for name in ('damage', 'crack_opening_m', 'sigma_N_Pa'):
+    x, y = a[name], b[name]
+    if len(x) != len(y):
+        print('1e300'); sys.exit()
+    scale = max(abs(v) for v in x) or 1.0
+    worst = max(worst, max(abs(p - q) for p, q in zip(x, y)) / scale)
+print('%.2e %d' % (worst, sum(1 for v in a['damage'] if v > 0)))
+PYEOF
+  )
+  set -- $r x x
+  awk -v d="$1" -v t="$ftol" 'BEGIN { exit !(d + 0 <= t + 0) }'
+  ok $? "2 ranks: the last facet frame = one process's: damage, crack opening, sigma_N to $1 (<= $ftol) over $2 damaged facets"
+else
+  n=$((n+1)); echo "ok $n # SKIP no $PY to read the frames"
+fi
+
 # rank 0 alone writes: its folder has the run's files, the other rank's
 # scratch folder is gone, nothing else was written
 [ -s "$w/out/p2_elastic/run.csv" ] && [ -s "$w/out/p2_elastic/run.json" ] &&
@@ -146,10 +217,10 @@ cfg st "$VISCO" "$CREEP" 'time_integration = "structure";' > "$w/st.cfg"
 mpirun2 -q run "$w/st.cfg" >/dev/null 2>"$w/err"; rc=$?
 [ $rc -eq 2 ] && grep -q "st.cfg:[0-9]*: solver.time_integration: expected \"grid\" on 2 MPI ranks" "$w/err" && [ ! -e "$w/out" ]
 ok $? "2 ranks with the structure-level integrator: exit 2 (exit $rc)"
-cfg rs "" "$TENSION" "" > "$w/rs.cfg"
-mpirun2 -q run --restart "$w/rs.cfg" >/dev/null 2>"$w/err"; rc=$?
-[ $rc -eq 2 ] && grep -q -- "--restart: not available on 2 MPI ranks" "$w/err" && [ ! -e "$w/out" ]
-ok $? "2 ranks with --restart: exit 2 (exit $rc)"
+cfg ee "$VISCO" "$CREEP" "" > "$w/ee.cfg"
+mpirun2 -q run --error-estimate "$w/ee.cfg" >/dev/null 2>"$w/err"; rc=$?
+[ $rc -eq 2 ] && grep -q -- "--error-estimate: not available on 2 MPI ranks" "$w/err" && [ ! -e "$w/out" ]
+ok $? "2 ranks with --error-estimate: exit 2 (exit $rc)"
 
 echo "1..$n"
 [ $failed -eq 0 ]

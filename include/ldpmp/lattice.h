@@ -222,12 +222,25 @@ void ldpmp_lattice_set_committed(ldpmp_lattice *lat, const double *u,
  * f_int is summed over the ranks (the same on every rank), @p kvalues
  * holds this rank's part of the tangent (the distributed linear solver
  * adds the parts), a facet failure on any rank is returned on every rank,
- * and ldpmp_lattice_commit first exchanges the facets' trial states, so
- * that every rank holds the whole committed state. @p comm must outlive
- * the lattice; the mesh and all other state stay replicated.
+ * and ldpmp_lattice_commit commits this rank's facets only: the committed
+ * state of another rank's facet is not current here (see
+ * ldpmp_lattice_facet_is_local, ldpmp_lattice_gather_state). Energies are
+ * summed over the ranks (every rank returns the same bits). @p comm must
+ * outlive the lattice; the mesh and the displacements stay replicated.
+ * Every call on a distributed lattice but the accessors is collective.
  */
 int ldpmp_lattice_distribute(ldpmp_lattice *lat, const ldpmp_comm *comm,
                              const int *node_owner);
+
+/** 1 if this rank advances and commits facet @p facet (always 1 on a
+ *  lattice that is not distributed). */
+int ldpmp_lattice_facet_is_local(const ldpmp_lattice *lat, size_t facet);
+
+/** Collective: the committed state of every facet (and tetrahedron) of
+ *  all ranks onto rank 0, for output and checkpoints (ldpmp_lattice_states,
+ *  _committed_strain/_stress, _state_save read it there until the next
+ *  commit). The other ranks' arrays are unchanged. No-op on one rank. */
+int ldpmp_lattice_gather_state(ldpmp_lattice *lat);
 
 /** Accept the last trial evaluation as the converged state at u. */
 void ldpmp_lattice_commit(ldpmp_lattice *lat, const double *u);

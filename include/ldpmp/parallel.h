@@ -3,10 +3,11 @@
  * @brief The communicator of a distributed run, behind one operation table.
  *
  * A run started as `mpiexec -n P ldpmp run FILE` has P ranks. Every rank
- * holds the whole mesostructure, the boundary conditions and the committed
- * state (replicated); each rank advances and assembles only the facets of
- * the tetrahedra it owns, and the PETSc backend solves the distributed
- * linear system (docs/parallel.md). An ldpmp_comm {content, ops} binds the
+ * holds the whole mesostructure and the boundary conditions (replicated);
+ * each rank advances, commits and assembles only the facets of the
+ * tetrahedra it owns (their state is current on that rank alone, gathered
+ * on rank 0 for output and checkpoints), and the PETSc backend solves the
+ * distributed linear system (docs/parallel.md). An ldpmp_comm {content, ops} binds the
  * operations this needs: src/parallel/comm.c is the serial communicator
  * (one rank, every operation a no-op), src/parallel/comm_mpi.c the MPI
  * adapter (the only file that calls MPI directly).
@@ -32,6 +33,11 @@ typedef struct ldpmp_comm_ops {
   int (*sum)(void *content, double *x, size_t n);
   /** buf[0..bytes) of rank @p root to every rank. */
   int (*broadcast)(void *content, void *buf, size_t bytes, int root);
+  /** send[0..bytes) of every rank to rank @p root, stored there in rank
+   *  order in recv (counts[r] bytes from rank r; recv and counts are read
+   *  on the root only; on the root, send may be its own place in recv). */
+  int (*gather)(void *content, const void *send, size_t bytes, void *recv,
+                const size_t *counts, int root);
   /** The lowest rank whose @p status is not LDPMP_SUCCESS (-1: none) and,
    *  in *agreed, its status (LDPMP_SUCCESS: none), on every rank. */
   int (*first_failure)(void *content, int status, int *agreed);
@@ -67,6 +73,10 @@ int ldpmp_comm_size(const ldpmp_comm *c);
 int ldpmp_comm_sum(const ldpmp_comm *c, double *x, size_t n);
 int ldpmp_comm_broadcast(const ldpmp_comm *c, void *buf, size_t bytes,
                          int root);
+/** send[0..bytes) of every rank to @p root, in rank order in recv
+ *  (counts[r] bytes from rank r, read on the root only; one rank: a copy). */
+int ldpmp_comm_gather(const ldpmp_comm *c, const void *send, size_t bytes,
+                      void *recv, const size_t *counts, int root);
 /** The agreed status of a step that may have failed on some ranks: the
  *  status of the lowest failing rank (LDPMP_SUCCESS if none), whose error
  *  message is copied to every rank (ldpmp_error_message), so that all

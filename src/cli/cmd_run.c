@@ -25,11 +25,13 @@
 #include "cli/plot.h"
 #include "cli/resources.h"
 #include "cli/run_output.h"
+#include "cli/run_parallel.h"
 #include "cli/run_scheme.h"
 #include "ldpmp/csv.h"
 #include "ldpmp/driver.h"
 #include "ldpmp/geometry.h"
 #include "ldpmp/lattice.h"
+#include "ldpmp/parallel.h"
 #include "ldpmp/solver.h"
 #include "ldpmp/vtk.h"
 
@@ -570,7 +572,13 @@ int ldpmp_cmd_run(int argc, char **argv) {
   }
   long nsteps = ldpmp_driver_step_count(driver);
   if (restart) {
-    if ((rc = ldpmp_driver_restart(driver, ck_path)) != 0) {
+    /* on several ranks every rank continues from rank 0's checkpoint; the
+       others' run.csv and frames are fresh in their scratch folders */
+    char ck_from[sizeof ck_path];
+    snprintf(ck_from, sizeof ck_from, "%s", ck_path);
+    rc = ldpmp_cli_parallel_restart_path(ck_from, sizeof ck_from);
+    rc = rc ? rc : ldpmp_driver_restart(driver, ck_from);
+    if ((rc = ldpmp_comm_agree(ldpmp_comm_world(), rc)) != 0) {
       goto fail;
     }
     long s0 = ldpmp_driver_current_step(driver);
@@ -584,14 +592,19 @@ int ldpmp_cmd_run(int argc, char **argv) {
       rc = LDPMP_ERROR(LDPMP_ENOMEM, "out of memory");
       goto fail;
     }
-    if ((rc = ldpmp_cli_csv_truncate(csv_path, s0, times)) != 0 ||
-        (rc = ldpmp_csv_append(csv_path, ncol, &csv)) != 0) {
+    if (!ldpmp_cli_parallel_writer()) {
+      rc = ldpmp_csv_open(csv_path, cols, ncol, &csv);
+    } else if ((rc = ldpmp_cli_csv_truncate(csv_path, s0, times)) == 0) {
+      rc = ldpmp_csv_append(csv_path, ncol, &csv);
+    }
+    if (rc) {
       goto fail;
     }
     /* the frames on disk up to the checkpoint, back into the series
      * (whatever output.vtk_every was, and the frame of an interrupted
      * step); frames after it are of steps that will be run again */
-    if ((rc = ldpmp_cli_relist_frames(&vw, s0, times)) != 0) {
+    if (ldpmp_cli_parallel_writer() &&
+        (rc = ldpmp_cli_relist_frames(&vw, s0, times)) != 0) {
       goto fail;
     }
   } else {

@@ -15,6 +15,7 @@
 #include "cli/run_output.h"
 #include "ldpmp/geometry.h"
 #include "ldpmp/facet.h"
+#include "ldpmp/parallel.h"
 
 /* ------------------------------------------------------ output folder */
 
@@ -298,6 +299,9 @@ void ldpmp_cli_crack_stats(const ldpmp_mesh *mesh, const ldpmp_lattice *lat,
   const ldpmp_facet_state *st = ldpmp_lattice_states(lat);
   double n = 0, a = 0, w = 0;
   for (size_t k = 0; k < mesh->facet_count; k++) {
+    if (!ldpmp_lattice_facet_is_local(lat, k)) {
+      continue; /* counted on its rank */
+    }
     double o = ldpmp_facet_crack_opening(&st[k]);
     const ldpmp_material *mat =
         ldpmp_lattice_material_at(lat, ldpmp_lattice_facet_material(lat, k));
@@ -306,6 +310,31 @@ void ldpmp_cli_crack_stats(const ldpmp_mesh *mesh, const ldpmp_lattice *lat,
       n += 1;
       a += mesh->facet_area[k];
     }
+  }
+  const ldpmp_comm *c = ldpmp_comm_world();
+  int ranks = ldpmp_comm_size(c);
+  if (ranks > 1) {
+    /* summed in rank order; the largest opening from every rank's own
+       slot (a sum of zeros elsewhere), the same bits on every rank */
+    double *v = calloc(2 + (size_t)ranks, sizeof(double));
+    if (!v) {
+      ldpmp_log_error("out of memory");
+      ldpmp_comm_abort(c, 1);
+      return;
+    }
+    v[0] = n;
+    v[1] = a;
+    v[2 + ldpmp_comm_rank(c)] = w;
+    if (ldpmp_comm_sum(c, v, 2 + (size_t)ranks) != LDPMP_SUCCESS) {
+      ldpmp_log_error("%s", ldpmp_error_message());
+      ldpmp_comm_abort(c, 1);
+    }
+    n = v[0];
+    a = v[1];
+    for (int r = 0; r < ranks; r++) {
+      w = r == 0 ? v[2] : fmax(w, v[2 + r]);
+    }
+    free(v);
   }
   *count = n;
   *area = a;

@@ -45,11 +45,10 @@ int ldpmp_cli_parallel_begin(int *argc, char ***argv) {
   }
   for (int i = 1; i < *argc; i++) {
     const char *a = (*argv)[i];
-    if (strcmp(a, "--restart") == 0 || strcmp(a, "--error-estimate") == 0) {
+    if (strcmp(a, "--error-estimate") == 0) {
       if (rank == 0) {
         ldpmp_log_error("%s: not available on %d MPI ranks yet (run it on "
-                        "one process; a checkpoint written on several ranks "
-                        "restarts on one)", a, size);
+                        "one process)", a, size);
       }
       return LDPMP_EXIT_USAGE;
     }
@@ -58,9 +57,9 @@ int ldpmp_cli_parallel_begin(int *argc, char ***argv) {
     }
   }
   if (rank == 0) {
-    ldpmp_log_info("running on %d MPI ranks (mesostructure and state "
-                   "replicated; facets, assembly and linear solve "
-                   "distributed; output by rank 0)", size);
+    ldpmp_log_info("running on %d MPI ranks (mesostructure replicated; "
+                   "facet states, facet pass, assembly and linear solve "
+                   "distributed; output gathered by rank 0)", size);
     return -1;
   }
   char prefix[64];
@@ -103,6 +102,19 @@ int ldpmp_cli_parallel_begin(int *argc, char ***argv) {
   *argc = n;
   *argv = new_argv;
   return -1;
+}
+
+int ldpmp_cli_parallel_writer(void) {
+  return ldpmp_comm_rank(ldpmp_comm_world()) == 0;
+}
+
+int ldpmp_cli_parallel_restart_path(char *path, size_t n) {
+  const ldpmp_comm *w = ldpmp_comm_world();
+  if (ldpmp_comm_size(w) == 1 || n == 0) {
+    return LDPMP_SUCCESS;
+  }
+  path[n - 1] = '\0';
+  return ldpmp_comm_broadcast(w, path, n, 0);
 }
 
 int ldpmp_cli_parallel_end(int code) {

@@ -145,8 +145,11 @@ static unsigned char *reserve(bytes *b, size_t n) {
 
 int ldpmp_driver_checkpoint_write(const ldpmp_driver *d, const char *path) {
   const ldpmp_solver *s = d->solver;
-  const ldpmp_lattice *lat = ldpmp_solver_lattice(s);
+  ldpmp_lattice *lat = ldpmp_solver_lattice(s);
   const ldpmp_mesh *M = ldpmp_lattice_mesh(lat);
+  /* a distributed run: every facet's state on rank 0, which writes it (the
+     other ranks' checkpoints go to their scratch folders) */
+  LDPMP_CHECK(ldpmp_lattice_gather_state(lat));
   char tmp[4096];
   LDPMP_CHECK(ldpmp_atomic_temp_name(path, tmp, sizeof tmp));
   size_t ndof, next;

@@ -250,13 +250,20 @@ static void on_newton(void *user, int iteration, double residual) {
   d->cb.iteration(d->cb.user, d, &d->iter);
 }
 
+/* the frame observer, after the committed state of every rank's facets
+   was gathered on rank 0 (a distributed run; collective) */
+static int frame(ldpmp_driver *d, long step, double time) {
+  int rc = ldpmp_lattice_gather_state(ldpmp_solver_lattice(d->solver));
+  return rc ? rc : d->cb.frame(d->cb.user, d, step, time);
+}
+
 /* the loop shared by run and run_to_time */
 static int run_loop(ldpmp_driver *d, long stop_after, double t_stop) {
   int rc = LDPMP_SUCCESS;
   if (!d->started) {
     d->started = 1;
     if (!d->restarted && d->step == 0 && d->cb.frame &&
-        (rc = d->cb.frame(d->cb.user, d, 0, ldpmp_driver_time(d))) != 0) {
+        (rc = frame(d, 0, ldpmp_driver_time(d))) != 0) {
       return rc;
     }
   }
@@ -275,7 +282,7 @@ static int run_loop(ldpmp_driver *d, long stop_after, double t_stop) {
     int interrupted = d->cb.stop && d->cb.stop(d->cb.user);
     int stop = interrupted || (stop_after >= 0 && info.step >= stop_after);
     if ((is_output_step(d, info.step) || stop) && d->cb.frame &&
-        (rc = d->cb.frame(d->cb.user, d, info.step, info.time)) != 0) {
+        (rc = frame(d, info.step, info.time)) != 0) {
       return rc;
     }
     if (d->checkpoint_path &&
@@ -307,7 +314,7 @@ fail:;
   snprintf(msg, sizeof msg, "%s", ldpmp_error_message());
   int st = ldpmp_error_status();
   if (d->cb.frame &&
-      d->cb.frame(d->cb.user, d, d->step, ldpmp_driver_time(d)) != 0) {
+      frame(d, d->step, ldpmp_driver_time(d)) != 0) {
     char why[1024];
     snprintf(why, sizeof why, "%s", ldpmp_error_message());
     ldpmp_error_raise(st ? st : rc, __FILE__, __LINE__,

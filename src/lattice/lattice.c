@@ -99,7 +99,9 @@ void ldpmp_lattice_destroy(ldpmp_lattice **plat) {
   free(L->thread_stats);
   free(L->scratch);
   free(L->elem_mine);
+  free(L->elem_owner);
   free(L->facet_owner);
+  free(L->rank_bytes);
   free(L->sync_buf);
   free(L);
   *plat = NULL;
@@ -147,12 +149,16 @@ static double facet_volumetric_weight(const ldpmp_lattice *L, size_t k) {
  * that the new row implies to the pending part (so eps_V,e is continuous
  * in u at the commit), and keeping the row change and the stress for the
  * work of the force change over the next step. */
-static void update_volumetric_weights(ldpmp_lattice *L, double dt) {
+static void update_volumetric_weights(ldpmp_lattice *L, double dt,
+                                      double *released) {
   if (!L->facet_vw) {
     return;
   }
   double p = L->relax_p; /* of the last (converged) evaluate */
   for (size_t e = 0; e < L->elem_count; e++) {
+    if (L->elem_mine && !L->elem_mine[e]) {
+      continue; /* another rank's element */
+    }
     double *bv = L->elem_bv + 24 * e;
     const size_t *nodes = L->elem_nodes + 4 * e;
     double off = L->elem_voff[e];
@@ -164,7 +170,7 @@ static void update_volumetric_weights(ldpmp_lattice *L, double dt) {
         s += L->gamma_l[k] * 0.5 * ((so[0] - so[1]) + (sn[0] - sn[1]));
       }
       /* the facets' strain changed by p off at no node motion */
-      L->released -= s * p * off;
+      *released -= s * p * off;
       if (L->elem_rel) {
         L->elem_rel[e] -= s * p * off;
       }
@@ -453,18 +459,18 @@ void ldpmp_lattice_pattern(const ldpmp_lattice *lat, size_t *n,
 
 void ldpmp_lattice_commit(ldpmp_lattice *L, const double *u) {
   size_t nf = L->facet_count;
-  if (L->comm && lattice_dist_exchange_trial(L) != LDPMP_SUCCESS) {
-    /* a broken exchange leaves the ranks inconsistent: end the run */
-    ldpmp_log_error("%s", ldpmp_error_message());
-    ldpmp_comm_abort(L->comm, 1);
-  }
+  /* distributed: this rank's elements only, their released energy summed
+     over the ranks below (one number; the states stay with their rank) */
+  double rel_local = 0.0;
+  double *released = L->comm ? &rel_local : &L->released;
+  L->gathered = 0;
   if (L->elem_hs) {
     /* the last reweighting changed the internal force at fixed stress by
        sum_e hs_e 2 dbv_e; over this step's motion that force change did the
        work hs_e dbv_e . du (trapezoidal, as the external work is summed),
        which no load supplied */
     for (size_t e = 0; e < L->elem_count; e++) {
-      if (L->elem_hs[e] == 0.0) {
+      if (L->elem_hs[e] == 0.0 || (L->elem_mine && !L->elem_mine[e])) {
         continue;
       }
       const double *dbv = L->elem_dbv + 24 * e;
@@ -476,7 +482,7 @@ void ldpmp_lattice_commit(ldpmp_lattice *L, const double *u) {
           w += dbv[6 * a + d] * (u[g] - L->u_old[g]);
         }
       }
-      L->released -= L->elem_hs[e] * w;
+      *released -= L->elem_hs[e] * w;
       if (L->elem_rel) {
         L->elem_rel[e] -= L->elem_hs[e] * w;
       }
@@ -489,16 +495,29 @@ void ldpmp_lattice_commit(ldpmp_lattice *L, const double *u) {
   memcpy(L->eps_old, L->eps_new, 4 * nf * sizeof(double));
   memcpy(L->sig_old, L->sig_new, 4 * nf * sizeof(double));
   memcpy(L->u_old, u, L->dof_count * sizeof(double));
-  update_volumetric_weights(L, L->dt_eval);
+  update_volumetric_weights(L, L->dt_eval, released);
+  if (L->comm && L->facet_vw) {
+    lattice_dist_reduce(L, &rel_local, 1);
+    L->released += rel_local;
+  }
 }
 
 void ldpmp_lattice_energies(const ldpmp_lattice *L, double *internal,
                             double *dissipated) {
   double wi = 0.0, ed = 0.0;
   for (size_t k = 0; k < L->facet_count; k++) {
+    if (L->facet_owner && L->facet_owner[k] != L->rank) {
+      continue; /* summed on its rank */
+    }
     double w = L->gamma_l[k];
     wi += w * L->st_old[k].work;
     ed += w * ldpmp_facet_dissipated(&L->st_old[k]);
+  }
+  if (L->comm) {
+    double v[2] = {wi, ed};
+    lattice_dist_reduce(L, v, 2);
+    wi = v[0];
+    ed = v[1];
   }
   /* the facets' work includes the work on the eps_V drops of crack
    * exclusion, done by no node: the energy they release (stored elastic
@@ -519,6 +538,9 @@ void ldpmp_lattice_energies_grouped(const ldpmp_lattice *L,
     internal[g] = dissipated[g] = 0.0;
   }
   for (size_t k = 0; k < L->facet_count; k++) {
+    if (L->facet_owner && L->facet_owner[k] != L->rank) {
+      continue; /* summed on its rank */
+    }
     size_t g = facet_group[k];
     double w = L->gamma_l[k];
     internal[g] += w * L->st_old[k].work;
@@ -529,7 +551,7 @@ void ldpmp_lattice_energies_grouped(const ldpmp_lattice *L,
      proportion to Gamma_k l_k */
   for (size_t e = 0; L->elem_rel && e < L->elem_count; e++) {
     double rel = L->elem_rel[e], wsum = 0.0;
-    if (rel == 0.0) {
+    if (rel == 0.0 || (L->elem_mine && !L->elem_mine[e])) {
       continue;
     }
     size_t p0 = L->elem_facet_ptr[e], p1 = L->elem_facet_ptr[e + 1];
@@ -542,6 +564,10 @@ void ldpmp_lattice_energies_grouped(const ldpmp_lattice *L,
       internal[facet_group[k]] += share;
       dissipated[facet_group[k]] += share;
     }
+  }
+  if (L->comm) {
+    lattice_dist_reduce(L, internal, group_count);
+    lattice_dist_reduce(L, dissipated, group_count);
   }
   /* not kept per element (a lattice of ldpmp_lattice_create): the first
      group */
@@ -637,5 +663,6 @@ void ldpmp_lattice_state_load(ldpmp_lattice *lat, const void *buf) {
   memcpy(lat->st_new, lat->st_old, nf * sizeof(ldpmp_facet_state));
   memcpy(lat->eps_new, lat->eps_old, 4 * nf * sizeof(double));
   memcpy(lat->sig_new, lat->sig_old, 4 * nf * sizeof(double));
+  lat->gathered = 1; /* every rank loaded the whole state */
 }
 

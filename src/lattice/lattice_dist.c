@@ -2,13 +2,27 @@
  * @file lattice_dist.c
  * @brief The lattice of a distributed run: each rank owns the elements
  *        (tetrahedra, or cells) whose first node it owns and alone
- *        advances their facets and assembles them; forces and facet
- *        statistics are summed over the ranks after the assembly, the
- *        trial states of the facets exchanged before each commit, so that
- *        every rank holds the whole committed state (output, energies,
- *        checkpoints read it as in a serial run). SI units.
+ *        advances, commits and assembles their facets; the state of the
+ *        other ranks' facets is not kept current on this rank (no exchange
+ *        at the commit). Forces, facet statistics, energies and the energy
+ *        released by crack exclusion are summed over the ranks in rank
+ *        order; the committed state of every facet is gathered on rank 0
+ *        only when it is written (frames, checkpoints). SI units.
  */
 #include "lattice/lattice_impl.h"
+
+/* bytes of one facet's committed record (state, strains, stresses) and of
+   one element's (crack exclusion: offset, row change, stress sum, weights,
+   committed weights, released energy) */
+static size_t facet_record(void) {
+  return sizeof(ldpmp_facet_state) + 8 * sizeof(double);
+}
+static size_t elem_record(const ldpmp_lattice *L) {
+  if (!L->exclude_crack || !L->elem_voff) {
+    return 0;
+  }
+  return (50 + (L->elem_rel ? 1 : 0)) * sizeof(double);
+}
 
 int ldpmp_lattice_distribute(ldpmp_lattice *L, const ldpmp_comm *comm,
                              const int *node_owner) {
@@ -17,81 +31,124 @@ int ldpmp_lattice_distribute(ldpmp_lattice *L, const ldpmp_comm *comm,
     return LDPMP_SUCCESS;
   }
   free(L->elem_mine);
+  free(L->elem_owner);
   free(L->facet_owner);
   free(L->sync_buf);
+  free(L->rank_bytes);
+  L->sync_buf = NULL;
   L->elem_mine = calloc(L->elem_count + 1, 1);
+  L->elem_owner = malloc((L->elem_count + 1) * sizeof(int));
   L->facet_owner = malloc((L->facet_count + 1) * sizeof(int));
-  size_t *count = calloc((size_t)ranks, sizeof(size_t));
-  if (!L->elem_mine || !L->facet_owner || !count) {
-    free(count);
+  L->rank_bytes = calloc((size_t)ranks, sizeof(size_t));
+  if (!L->elem_mine || !L->elem_owner || !L->facet_owner || !L->rank_bytes) {
     return LDPMP_ERROR(LDPMP_ENOMEM, "lattice: out of memory");
   }
   L->comm = comm;
+  L->gathered = 1; /* the state every rank starts from */
   L->rank = ldpmp_comm_rank(comm);
   L->ranks = ranks;
+  size_t frec = facet_record(), erec = elem_record(L);
   for (size_t e = 0; e < L->elem_count; e++) {
     int r = node_owner[L->elem_nodes[L->elem_node_ptr[e]]];
     if (r < 0 || r >= ranks) {
-      free(count);
       return LDPMP_ERROR(LDPMP_EINVAL, "lattice: node %zu on rank %d of %d",
                          L->elem_nodes[L->elem_node_ptr[e]], r, ranks);
     }
     L->elem_mine[e] = (unsigned char)(r == L->rank);
+    L->elem_owner[e] = r;
+    L->rank_bytes[r] += erec;
     for (size_t p = L->elem_facet_ptr[e]; p < L->elem_facet_ptr[e + 1]; p++) {
       L->facet_owner[L->elem_facets[p]] = r;
-      count[r]++;
+      L->rank_bytes[r] += frec;
     }
-  }
-  size_t most = 0;
-  for (int r = 0; r < ranks; r++) {
-    most = count[r] > most ? count[r] : most;
-  }
-  free(count);
-  size_t rec = sizeof(ldpmp_facet_state) + 4 * sizeof(double);
-  L->sync_buf = malloc(most * rec + 1);
-  if (!L->sync_buf) {
-    return LDPMP_ERROR(LDPMP_ENOMEM, "lattice: out of memory");
   }
   return LDPMP_SUCCESS;
 }
 
-/* rank r broadcasts the trial state and stresses of its facets, in facet
-   order, and every other rank copies them in */
-int lattice_dist_exchange_trial(ldpmp_lattice *L) {
-  size_t rec = sizeof(ldpmp_facet_state) + 4 * sizeof(double);
-  for (int r = 0; r < L->ranks; r++) {
-    size_t n = 0;
-    for (size_t k = 0; k < L->facet_count; k++) {
-      if (L->facet_owner[k] != r) {
-        continue;
-      }
-      if (r == L->rank) {
-        char *p = L->sync_buf + n * rec;
-        memcpy(p, &L->st_new[k], sizeof(ldpmp_facet_state));
-        memcpy(p + sizeof(ldpmp_facet_state), L->sig_new + 4 * k,
-               4 * sizeof(double));
-      }
-      n++;
-    }
-    int rc = ldpmp_comm_broadcast(L->comm, L->sync_buf, n * rec, r);
-    if (rc) {
-      return rc;
-    }
-    if (r == L->rank) {
+int ldpmp_lattice_facet_is_local(const ldpmp_lattice *lat, size_t facet) {
+  return !lat->facet_owner || lat->facet_owner[facet] == lat->rank;
+}
+
+/* the records of rank r's facets (facet order), then of its elements
+   (element order): packed from the lattice (pack) or into it */
+static void records(ldpmp_lattice *L, int r, char *buf, int pack) {
+  size_t frec = facet_record(), erec = elem_record(L);
+  const size_t ss = sizeof(ldpmp_facet_state), d4 = 4 * sizeof(double);
+  char *p = buf;
+  for (size_t k = 0; k < L->facet_count; k++) {
+    if (L->facet_owner[k] != r) {
       continue;
     }
-    n = 0;
-    for (size_t k = 0; k < L->facet_count; k++) {
-      if (L->facet_owner[k] != r) {
+    void *f[3] = {&L->st_old[k], L->eps_old + 4 * k, L->sig_old + 4 * k};
+    size_t n[3] = {ss, d4, d4};
+    for (int q = 0, off = 0; q < 3; off += (int)n[q], q++) {
+      if (pack) {
+        memcpy(p + off, f[q], n[q]);
+      } else {
+        memcpy(f[q], p + off, n[q]);
+      }
+    }
+    p += frec;
+  }
+  for (size_t e = 0; erec > 0 && e < L->elem_count; e++) {
+    if (L->elem_owner[e] != r) {
+      continue;
+    }
+    void *f[6] = {L->elem_voff + e, L->elem_dbv + 24 * e, L->elem_hs + e,
+                  L->facet_vw + 12 * e, L->facet_wst + 12 * e,
+                  L->elem_rel ? L->elem_rel + e : NULL};
+    size_t n[6] = {8, 24 * 8, 8, 12 * 8, 12 * 8, L->elem_rel ? 8 : 0};
+    for (int q = 0, off = 0; q < 6; off += (int)n[q], q++) {
+      if (n[q] == 0) {
         continue;
       }
-      const char *p = L->sync_buf + n * rec;
-      memcpy(&L->st_new[k], p, sizeof(ldpmp_facet_state));
-      memcpy(L->sig_new + 4 * k, p + sizeof(ldpmp_facet_state),
-             4 * sizeof(double));
-      n++;
+      if (pack) {
+        memcpy(p + off, f[q], n[q]);
+      } else {
+        memcpy(f[q], p + off, n[q]);
+      }
+    }
+    p += erec;
+  }
+}
+
+int ldpmp_lattice_gather_state(ldpmp_lattice *L) {
+  if (!L->comm || L->gathered) {
+    return LDPMP_SUCCESS;
+  }
+  size_t total = 0, mine = L->rank_bytes[L->rank];
+  for (int r = 0; r < L->ranks; r++) {
+    total += L->rank_bytes[r];
+  }
+  int rc = LDPMP_SUCCESS;
+  if (!L->sync_buf) {
+    /* the root receives every rank's records, the others send their own */
+    L->sync_buf = malloc((L->rank == 0 ? total : mine) + 1);
+    rc = L->sync_buf ? LDPMP_SUCCESS
+                     : LDPMP_ERROR(LDPMP_ENOMEM, "lattice: out of memory "
+                                   "for the state gathered on rank 0");
+  }
+  if ((rc = ldpmp_comm_agree(L->comm, rc)) != LDPMP_SUCCESS) {
+    return rc;
+  }
+  /* rank 0's own records are current in place (its part of the receive
+     buffer is not read) */
+  if (L->rank != 0) {
+    records(L, L->rank, L->sync_buf, 1);
+  }
+  rc = ldpmp_comm_gather(L->comm, L->sync_buf, mine, L->sync_buf,
+                         L->rank_bytes, 0);
+  if (rc) {
+    return rc;
+  }
+  if (L->rank == 0) {
+    size_t off = L->rank_bytes[0];
+    for (int r = 1; r < L->ranks; r++) {
+      records(L, r, L->sync_buf + off, 0);
+      off += L->rank_bytes[r];
     }
   }
+  L->gathered = 1;
   return LDPMP_SUCCESS;
 }
 
@@ -121,4 +178,13 @@ int lattice_dist_sum(ldpmp_lattice *L, double *f_int,
 
 int lattice_dist_agree(const ldpmp_lattice *L, int status) {
   return ldpmp_comm_agree(L->comm, status);
+}
+
+/* x[0..n) summed over the ranks in rank order (every rank the same bits);
+   a failed exchange leaves the ranks inconsistent: the run ends */
+void lattice_dist_reduce(const ldpmp_lattice *L, double *x, size_t n) {
+  if (L->comm && ldpmp_comm_sum(L->comm, x, n) != LDPMP_SUCCESS) {
+    ldpmp_log_error("%s", ldpmp_error_message());
+    ldpmp_comm_abort(L->comm, 1);
+  }
 }

@@ -416,4 +416,5 @@ void ldpmp_lattice_set_committed(ldpmp_lattice *L, const double *u,
   }
   memcpy(L->sig_new, L->sig_old, 4 * nf * sizeof(double));
   memcpy(L->u_old, u, L->dof_count * sizeof(double));
+  L->gathered = 1; /* the same state on every rank */
 }

@@ -76,23 +76,29 @@ struct ldpmp_lattice {
   double *scratch; /* per-thread scratch for assembly (serial part) */
 
   /* distributed run (ldpmp_lattice_distribute; NULL comm: all local):
-     this rank advances and assembles the facets of the elements it owns,
-     f_int is summed over ranks, the trial states of every facet are
-     exchanged at the commit (lattice_dist.c) */
+     this rank advances, commits and assembles the facets of the elements
+     it owns; the other facets' states are stale here (gathered on rank 0
+     by ldpmp_lattice_gather_state for output); f_int, statistics, energies
+     and `released` are summed over the ranks (lattice_dist.c) */
   const ldpmp_comm *comm;
   int rank, ranks;
   unsigned char *elem_mine;  /* per element: owned by this rank */
+  int *elem_owner;           /* per element: its rank */
   int *facet_owner;          /* per facet: its element's rank */
-  char *sync_buf;            /* the largest rank's facet records */
+  size_t *rank_bytes;        /* per rank: bytes of its facet and element
+                                records (ldpmp_lattice_gather_state) */
+  char *sync_buf;            /* gathered records (rank 0), own (others) */
+  int gathered;              /* rank 0 holds every facet's committed state
+                                (since the last commit) */
 };
 
-/* lattice_dist.c: the trial states of the facets of other ranks, before a
-   commit; the forces and facet statistics of all ranks after the
-   assembly; the agreed status of a facet pass */
-int lattice_dist_exchange_trial(ldpmp_lattice *L);
+/* lattice_dist.c: the forces and facet statistics of all ranks after the
+   assembly; the agreed status of a facet pass; x[0..n) summed over the
+   ranks in rank order (ends the run if the exchange fails) */
 int lattice_dist_sum(ldpmp_lattice *L, double *f_int,
                      ldpmp_lattice_stats *stats);
 int lattice_dist_agree(const ldpmp_lattice *L, int status);
+void lattice_dist_reduce(const ldpmp_lattice *L, double *x, size_t n);
 
 /* position of key in the sorted v[0..n), -1 if absent */
 static inline int find_sorted(const int *v, int n, int key) {

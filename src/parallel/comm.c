@@ -33,6 +33,16 @@ static int serial_broadcast(void *c, void *buf, size_t bytes, int root) {
   (void)root;
   return LDPMP_SUCCESS;
 }
+static int serial_gather(void *c, const void *send, size_t bytes, void *recv,
+                         const size_t *counts, int root) {
+  (void)c;
+  (void)counts;
+  (void)root;
+  if (bytes > 0 && recv != send) {
+    memmove(recv, send, bytes);
+  }
+  return LDPMP_SUCCESS;
+}
 static int serial_first_failure(void *c, int status, int *agreed) {
   (void)c;
   *agreed = status;
@@ -49,6 +59,7 @@ static const ldpmp_comm_ops serial_ops = {
     .size = serial_size,
     .sum = serial_sum,
     .broadcast = serial_broadcast,
+    .gather = serial_gather,
     .first_failure = serial_first_failure,
     .abort = serial_abort,
 };
@@ -83,6 +94,11 @@ int ldpmp_comm_sum(const ldpmp_comm *c, double *x, size_t n) {
 int ldpmp_comm_broadcast(const ldpmp_comm *c, void *buf, size_t bytes,
                          int root) {
   return c->ops->broadcast(c->content, buf, bytes, root);
+}
+
+int ldpmp_comm_gather(const ldpmp_comm *c, const void *send, size_t bytes,
+                      void *recv, const size_t *counts, int root) {
+  return c->ops->gather(c->content, send, bytes, recv, counts, root);
 }
 
 int ldpmp_comm_agree(const ldpmp_comm *c, int status) {

@@ -84,6 +84,59 @@ static int m_broadcast(void *content, void *buf, size_t bytes, int root) {
   return LDPMP_SUCCESS;
 }
 
+/* every rank's bytes to the root, in rank order (MPI_Gatherv: counts and
+   displacements are ints, so a rank's part must stay under 2 GiB) */
+static int m_gather(void *content, const void *send, size_t bytes,
+                    void *recv, const size_t *counts, int root) {
+  mpi_comm *c = content;
+  int *cnt = NULL, *dsp = NULL, ok = bytes <= (size_t)INT_MAX;
+  if (c->rank == root) {
+    cnt = malloc(2 * (size_t)c->size * sizeof(int));
+    dsp = cnt ? cnt + c->size : NULL;
+    size_t off = 0;
+    for (int r = 0; cnt && r < c->size; r++) {
+      ok = ok && counts[r] <= (size_t)INT_MAX && off <= (size_t)INT_MAX;
+      cnt[r] = (int)counts[r];
+      dsp[r] = (int)off;
+      off += counts[r];
+    }
+    ok = ok && cnt != NULL;
+  }
+  int all = 0;
+  if (MPI_Allreduce(&ok, &all, 1, MPI_INT, MPI_MIN, c->comm) != MPI_SUCCESS) {
+    free(cnt);
+    return LDPMP_ERROR(LDPMP_EFAILED, "MPI: MPI_Allreduce failed");
+  }
+  if (!all) {
+    free(cnt);
+    return LDPMP_ERROR(LDPMP_ENOMEM, "MPI gather: out of memory or more "
+                       "than 2 GiB from one rank");
+  }
+  /* the root's part already in its place of recv: MPI_IN_PLACE (MPI
+     forbids aliased send and receive buffers) */
+  const void *sb = send;
+  if (c->rank == root && (const char *)send == (char *)recv + dsp[root]) {
+    sb = MPI_IN_PLACE;
+  }
+  int e = MPI_Gatherv(sb, (int)bytes, MPI_BYTE, recv, cnt, dsp, MPI_BYTE,
+                      root, c->comm);
+  free(cnt);
+  if (e != MPI_SUCCESS) {
+    return LDPMP_ERROR(LDPMP_EFAILED, "MPI: MPI_Gatherv failed");
+  }
+  /* the agreement (an int each way), and every rank but the root sends
+     its part: the total is known on the root (which reports it) */
+  c->bytes += 2.0 * (double)(c->size - 1) * sizeof(int);
+  if (c->rank != root) {
+    c->bytes += (double)bytes;
+  } else {
+    for (int r = 0; r < c->size; r++) {
+      c->bytes += r == root ? 0.0 : (double)counts[r];
+    }
+  }
+  return LDPMP_SUCCESS;
+}
+
 static int m_first_failure(void *content, int status, int *agreed) {
   mpi_comm *c = content;
   int *all = malloc((size_t)c->size * sizeof(int));
@@ -129,6 +182,7 @@ static const ldpmp_comm_ops mpi_ops = {
     .size = m_size,
     .sum = m_sum,
     .broadcast = m_broadcast,
+    .gather = m_gather,
     .first_failure = m_first_failure,
     .abort = m_abort,
     .bytes = m_bytes,

@@ -303,6 +303,10 @@ static int ps_create(const ldpmp_linsolve_config *cfg, void **out) {
                          s->opt.options);
     }
   }
+  if ((rc = petsc_reuse_defaults()) != 0) {
+    ps_destroy(s);
+    return rc;
+  }
   MPI_Comm_size(PETSC_COMM_WORLD, &s->size);
   MPI_Comm_rank(PETSC_COMM_WORLD, &s->rank);
   if (s->size > 1) {
@@ -552,10 +556,18 @@ static int solve_local(void *content, const double *b, double *x) {
    calls) is returned on all, with its message, so that no rank goes on
    alone into the next collective call */
 static int ps_factor(void *content, const double *values) {
+  petsc_solver *s = content;
+  /* the same tangent as at the last set-up (e.g. elastic, or a linear
+     viscoelastic step of the same length): its preconditioner is kept,
+     the matrix updated (linsolve_petsc_dist.c) */
+  int same = petsc_same_tangent(s, values);
+  PCHK(KSPSetReusePreconditioner(s->ksp, same ? PETSC_TRUE : PETSC_FALSE));
   int rc = factor_local(content, values);
-  return ((petsc_solver *)content)->dist
-             ? ldpmp_comm_agree(ldpmp_comm_world(), rc)
-             : rc;
+  PCHK(KSPSetReusePreconditioner(s->ksp, PETSC_FALSE));
+  if (rc) {
+    s->have_digest = 0;
+  }
+  return s->dist ? ldpmp_comm_agree(ldpmp_comm_world(), rc) : rc;
 }
 
 static int ps_solve(void *content, const double *b, double *x) {

@@ -12,6 +12,7 @@
 #include "config.h"
 
 #include <math.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -249,3 +250,41 @@ int petsc_dist_assemble(petsc_solver *s, const double *values) {
   return LDPMP_SUCCESS;
 }
 
+
+/* ------------------------------------------------ preconditioner reuse */
+
+int petsc_reuse_defaults(void) {
+  PetscBool set = PETSC_FALSE;
+  PCHK(PetscOptionsHasName(NULL, NULL, "-pc_gamg_reuse_interpolation",
+                           &set));
+  if (!set) {
+    PCHK(PetscOptionsSetValue(NULL, "-pc_gamg_reuse_interpolation",
+                              "false"));
+  }
+  return LDPMP_SUCCESS;
+}
+
+/* 64-bit digest of the value bits, position-dependent (FNV-1a per word) */
+static uint64_t values_digest(const double *v, size_t n) {
+  uint64_t h = 1469598103934665603ULL;
+  for (size_t p = 0; p < n; p++) {
+    uint64_t w;
+    memcpy(&w, v + p, sizeof w);
+    h = (h ^ w) * 1099511628211ULL;
+    h ^= h >> 29;
+  }
+  return h;
+}
+
+int petsc_same_tangent(petsc_solver *s, const double *values) {
+  uint64_t h = values_digest(values, s->nnz);
+  int same = s->have_digest && h == (uint64_t)s->tangent_digest;
+  if (s->dist) {
+    int all = same;
+    MPI_Allreduce(&same, &all, 1, MPI_INT, MPI_MIN, PETSC_COMM_WORLD);
+    same = all;
+  }
+  s->tangent_digest = (unsigned long long)h;
+  s->have_digest = 1;
+  return same;
+}

@@ -42,6 +42,10 @@ typedef struct {
   unsigned char *row_fixed; /* per local row: decoupled */
   VecScatter toall;       /* the solution to every rank */
   Vec xall;
+  /* preconditioner reuse (petsc_same_tangent): digest of the tangent
+     values the preconditioner was last set up from */
+  unsigned long long tangent_digest;
+  int have_digest;
 } petsc_solver;
 
 /* PETSc error codes become ldpmp errors naming the call */
@@ -63,5 +67,15 @@ int petsc_dist_layout(petsc_solver *s, const ldpmp_linsolve_config *cfg);
 int petsc_dist_matrix(petsc_solver *s, const PetscInt *pi,
                       const PetscInt *pj);
 int petsc_dist_assemble(petsc_solver *s, const double *values);
+
+/* preconditioner reuse: GAMG's interpolation rebuilt at every set-up (the
+   preconditioner a function of the matrix alone, so that a restart is
+   bit-exact) unless PETSc's options say otherwise; 1 on every rank if the
+   tangent values equal (by a 64-bit digest, on every rank) those of the
+   last set-up, so that its preconditioner is reused (the matrix itself is
+   always updated: a digest collision would cost Krylov iterations, not
+   accuracy); a failed set-up forgets the digest */
+int petsc_reuse_defaults(void);
+int petsc_same_tangent(petsc_solver *s, const double *values);
 
 #endif
