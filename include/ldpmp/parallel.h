@@ -86,6 +86,9 @@ int ldpmp_comm_agree(const ldpmp_comm *c, int status);
  *  not counted). PETSc's own messages (matrix-vector products, the
  *  assembly stash) are not included. */
 double ldpmp_comm_bytes(const ldpmp_comm *c);
+/** Of ldpmp_comm_bytes: the bytes gathered onto this rank as the root of
+ *  ldpmp_comm_gather (the state written by rank 0: frames, checkpoints). */
+double ldpmp_comm_gathered_bytes(const ldpmp_comm *c);
 /** End all ranks with exit status @p code (serial: exit). */
 void ldpmp_comm_abort(const ldpmp_comm *c, int code);
 

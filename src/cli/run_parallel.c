@@ -121,8 +121,10 @@ int ldpmp_cli_parallel_end(int code) {
   const ldpmp_comm *w = ldpmp_comm_world();
   if (code == LDPMP_EXIT_OK && ldpmp_comm_size(w) > 1) {
     ldpmp_log_info("communication between the ranks: %.6g bytes through "
-                   "ldpmp's own exchanges (forces, facet states, statuses; "
-                   "PETSc's own messages not counted)", ldpmp_comm_bytes(w));
+                   "ldpmp's own exchanges (forces, energies, statuses and "
+                   "%.6g bytes of facet states gathered on rank 0 for frames "
+                   "and checkpoints; PETSc's own messages not counted)",
+                   ldpmp_comm_bytes(w), ldpmp_comm_gathered_bytes(w));
   }
   if (code != LDPMP_EXIT_OK && ldpmp_comm_size(w) > 1) {
     remove_scratch();

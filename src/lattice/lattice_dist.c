@@ -120,15 +120,15 @@ int ldpmp_lattice_gather_state(ldpmp_lattice *L) {
   for (int r = 0; r < L->ranks; r++) {
     total += L->rank_bytes[r];
   }
-  int rc = LDPMP_SUCCESS;
-  if (!L->sync_buf) {
-    /* the root receives every rank's records, the others send their own */
-    L->sync_buf = malloc((L->rank == 0 ? total : mine) + 1);
-    rc = L->sync_buf ? LDPMP_SUCCESS
-                     : LDPMP_ERROR(LDPMP_ENOMEM, "lattice: out of memory "
-                                   "for the state gathered on rank 0");
-  }
+  /* the root receives every rank's records, the others send their own
+     (freed after the gather: frames and checkpoints are rare) */
+  L->sync_buf = malloc((L->rank == 0 ? total : mine) + 1);
+  int rc = L->sync_buf ? LDPMP_SUCCESS
+                       : LDPMP_ERROR(LDPMP_ENOMEM, "lattice: out of memory "
+                                     "for the state gathered on rank 0");
   if ((rc = ldpmp_comm_agree(L->comm, rc)) != LDPMP_SUCCESS) {
+    free(L->sync_buf);
+    L->sync_buf = NULL;
     return rc;
   }
   /* rank 0's own records are current in place (its part of the receive
@@ -138,18 +138,17 @@ int ldpmp_lattice_gather_state(ldpmp_lattice *L) {
   }
   rc = ldpmp_comm_gather(L->comm, L->sync_buf, mine, L->sync_buf,
                          L->rank_bytes, 0);
-  if (rc) {
-    return rc;
-  }
-  if (L->rank == 0) {
+  if (!rc && L->rank == 0) {
     size_t off = L->rank_bytes[0];
     for (int r = 1; r < L->ranks; r++) {
       records(L, r, L->sync_buf + off, 0);
       off += L->rank_bytes[r];
     }
   }
-  L->gathered = 1;
-  return LDPMP_SUCCESS;
+  free(L->sync_buf);
+  L->sync_buf = NULL;
+  L->gathered = rc == LDPMP_SUCCESS;
+  return rc;
 }
 
 int lattice_dist_sum(ldpmp_lattice *L, double *f_int,

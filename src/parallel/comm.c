@@ -96,9 +96,19 @@ int ldpmp_comm_broadcast(const ldpmp_comm *c, void *buf, size_t bytes,
   return c->ops->broadcast(c->content, buf, bytes, root);
 }
 
+static double gathered; /* bytes received as the root of a gather */
+
 int ldpmp_comm_gather(const ldpmp_comm *c, const void *send, size_t bytes,
                       void *recv, const size_t *counts, int root) {
+  int size = c->ops->size(c->content), rank = c->ops->rank(c->content);
+  for (int r = 0; rank == root && r < size; r++) {
+    gathered += r == root ? 0.0 : (double)counts[r];
+  }
   return c->ops->gather(c->content, send, bytes, recv, counts, root);
+}
+
+double ldpmp_comm_gathered_bytes(const ldpmp_comm *c) {
+  return c->ops->size(c->content) > 1 ? gathered : 0.0;
 }
 
 int ldpmp_comm_agree(const ldpmp_comm *c, int status) {
