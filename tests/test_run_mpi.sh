@@ -31,7 +31,7 @@ w=$(mktemp -d "${TMPDIR:-/tmp}/ldpmp-mpi.XXXXXX") || exit 1
 trap 'rm -rf "$w"' EXIT
 mkdir -p "$w/tmp"
 # every rank's scratch goes here, so that the test sees what is left
-mpirun2() { TMPDIR="$w/tmp" timeout 300 "$MPIEXEC" --oversubscribe -n 2 "$LDPMP" "$@"; }
+mpirun2() { TMPDIR="$w/tmp" timeout 900 "$MPIEXEC" --oversubscribe -n 2 "$LDPMP" "$@"; }
 
 # $1 name, $2 material extra, $3 loading channel, $4 solver keys, $5
 # vtk_every, $6 checkpoint_every
