@@ -21,7 +21,12 @@
  *  4. relaxation under a held platen displacement (prescribed DOF): the
  *     reaction force against the grid scheme, extrapolated.
  *  5. with fracture on and a strength below the creep stresses, the run
- *     stops with LDPMP_EFAILED naming the facet instead of going on. */
+ *     stops with LDPMP_EFAILED naming the facet instead of going on.
+ *  6. the Eyring chain on verification study 12's cube (stresses
+ *     redistributing under shift factors of 0.1-0.5) at rtol 1e-3 and
+ *     1e-4: no cascade of Newton convergence failures, and the looser
+ *     tolerance takes fewer steps (with the Jacobian re-used over CVODE's
+ *     default 51 steps: 38 failures and 316 steps at 1e-3, 256 at 1e-4). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -33,6 +38,7 @@
 #include "mesh_util.h"
 #include "platen_rig.h"
 #include "tap.h"
+#include "../verification/common/vstructure.h"
 
 /* ------------------------------------------------------ 1. closed form */
 
@@ -316,7 +322,7 @@ static int compare(const ldpmp_mesh *M, const ldpmp_material *mat, int force,
 }
 
 int main(void) {
-  tap_plan(11);
+  tap_plan(12);
   ldpmp_mesh *M = test_box_mesh(0.006, 0.006, 0.0072, 2.5e-3, 5);
   if (!tap_ok(M != NULL, "mesh")) {
     return tap_done();
@@ -473,6 +479,24 @@ int main(void) {
            "fracture boundary reached: the run stops (rc %d: %.160s)", rc,
            msg);
     free(s);
+  }
+  /* 6. Eyring on study 12's cube: step counts follow the tolerance */
+  {
+    ldpmp_mesh *V = vs_mesh();
+    ldpmp_material vm;
+    vs_material(&vm, 1);
+    vs_result r3, r4;
+    memset(&r3, 0, sizeof r3);
+    memset(&r4, 0, sizeof r4);
+    int c3 = V ? vs_run_structure(V, &vm, 1e-3, &r3) : 1;
+    int c4 = V ? vs_run_structure(V, &vm, 1e-4, &r4) : 1;
+    tap_ok(c3 == 0 && c4 == 0 && r3.conv_fails <= 2 && r4.conv_fails <= 2 &&
+               r3.steps < r4.steps,
+           "Eyring chain, study 12's cube: rtol 1e-3 %ld steps, %ld Newton "
+           "convergence failures; rtol 1e-4 %ld steps, %ld failures (at "
+           "most 2 each, fewer steps at the looser tolerance)",
+           r3.steps, r3.conv_fails, r4.steps, r4.conv_fails);
+    ldpmp_mesh_destroy(&V);
   }
   ldpmp_mesh_destroy(&M);
   return tap_done();

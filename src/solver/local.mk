@@ -41,6 +41,7 @@ TESTS += tests/test_linsolve_petsc tests/test_run_petsc.sh tests/test_run_mpi.sh
 EXTRA_DIST += tests/test_run_petsc.sh tests/test_run_mpi.sh
 check_PROGRAMS += tests/test_ts_structure
 tests_test_ts_structure_SOURCES = tests/test_ts_structure.c tests/mesh_util.h \
+	verification/common/vstructure.h \
 	tests/platen_rig.h
 tests_test_ts_structure_LDADD = libldpmp.la $(LDPMP_DEPS_LIBS)
 TESTS += tests/test_ts_structure

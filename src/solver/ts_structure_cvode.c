@@ -446,6 +446,25 @@ int ldpmp_ts_structure_create(ldpmp_solver *s,
     CHECK_CV(CVodeSetPreconditioner(ts->cv->mem, dsetup_fn, dsolve_fn),
              "CVodeSetPreconditioner");
   }
+  /* With the Eyring shift the Jacobian follows the stresses (the rank-one
+     term of d a_sigma / d sigma is steep: d ln(1/a_sigma) / d ln|sigma_D|
+     = 3.5 at |sigma_D| = 4.5 sigma_D0): re-evaluate the facet-local
+     Jacobian data at every rebuild of the Newton matrix instead of CVODE's
+     default of every 51 steps. A rebuild costs an assembly and a
+     factorisation; the re-evaluation adds one rate evaluation to it. With
+     the default a Newton matrix dozens of steps old, built for stresses
+     that had since redistributed, let Newton accept poorly converged
+     iterates on the most stressed facets, and the run went into cascades
+     of convergence failures (docs/formulation.md, "Structure-level time
+     integration"). A linear chain's Jacobian is constant: no
+     re-evaluation. */
+  for (size_t q = 0; q < ts->nmat; q++) {
+    if (isfinite(ts->mat[q].sigma_D0)) {
+      CHECK_CV(CVodeSetJacEvalFrequency(ts->cv->mem, 1),
+               "CVodeSetJacEvalFrequency");
+      break;
+    }
+  }
   memcpy(ts->v_out, s->v, ts->next * sizeof(double));
   memcpy(ts->g_out, s->g, ts->next * sizeof(double));
   ts->t = s->time;

@@ -145,6 +145,7 @@ typedef struct {
   long facet_evals;      /* facet updates (grid) / facet rate evaluations */
   long rhs, solves, factorizations, newton, krylov;
   long newton_factorizations; /* structure: of the Newton matrix */
+  long err_test_fails, conv_fails; /* structure: CVODE's failures */
   long steps_decade[VS_DECADES + 1]; /* [0] the ramp, [j] decade j */
   double seconds_solve, seconds_facet, seconds_other;
   double seconds_kin; /* structure: strains + force assembly (CPU) */
@@ -233,6 +234,8 @@ static inline int vs_run_structure(const ldpmp_mesh *M,
     res->solves = st.solves + st.newton_solves;
     res->newton = st.nonlin_iters;
     res->krylov = st.lin_iters;
+    res->err_test_fails = st.err_test_fails;
+    res->conv_fails = st.conv_fails;
     res->seconds_solve = st.seconds_solve;
     res->seconds_facet = st.seconds_facet;
     res->seconds_other = res->cpu - st.seconds_solve - st.seconds_facet;
