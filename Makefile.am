@@ -17,6 +17,10 @@ AM_LDFLAGS = $(OPENMP_CFLAGS)
 lib_LTLIBRARIES = libldpmp.la
 noinst_LTLIBRARIES =
 libldpmp_la_SOURCES =
+## the library and the program use the current public names only: built
+## with the deprecated aliases of the public headers hidden
+LDPMP_SRC_CPPFLAGS = $(AM_CPPFLAGS) -DLDPMP_NO_DEPRECATED
+libldpmp_la_CPPFLAGS = $(LDPMP_SRC_CPPFLAGS)
 libldpmp_la_CFLAGS = $(AM_CFLAGS) $(LDPMP_VISIBILITY_CFLAGS)
 libldpmp_la_LIBADD = $(LDPMP_DEPS_LIBS)
 libldpmp_la_LDFLAGS = -version-info $(LDPMP_LT_VERSION)
@@ -28,6 +32,7 @@ pkgconfig_DATA = ldpmp.pc
 
 bin_PROGRAMS = ldpmp
 ldpmp_SOURCES =
+ldpmp_CPPFLAGS = $(LDPMP_SRC_CPPFLAGS)
 ldpmp_LDADD = libldpmp.la $(LDPMP_DEPS_LIBS)
 
 dist_pkgdata_SCRIPTS =

@@ -19,7 +19,7 @@ if LDPMP_PETSC
 noinst_LTLIBRARIES += libldpmp_petsc.la
 libldpmp_petsc_la_SOURCES = src/solver/linsolve_petsc.c \
 	src/solver/linsolve_petsc_dist.c src/solver/linsolve_petsc_impl.h
-libldpmp_petsc_la_CPPFLAGS = $(AM_CPPFLAGS) $(PETSC_CFLAGS)
+libldpmp_petsc_la_CPPFLAGS = $(LDPMP_SRC_CPPFLAGS) $(PETSC_CFLAGS)
 libldpmp_petsc_la_CFLAGS = $(AM_CFLAGS) $(LDPMP_VISIBILITY_CFLAGS)
 libldpmp_la_LIBADD += libldpmp_petsc.la
 endif

@@ -200,7 +200,7 @@ int ldpmp_ts_structure_create(ldpmp_solver *s,
   int rc = LDPMP_SUCCESS;
   *out = NULL;
   const ldpmp_material *m = ldpmp_lattice_material(s->lat);
-  if (m->split != LDPMP_SPLIT_VD) {
+  if (m->split != LDPMP_MATERIAL_SPLIT_VD) {
     return LDPMP_ERROR(LDPMP_EINPUT,
                        "structure integrator: needs the volumetric-deviatoric "
                        "split (material.split = \"vd\")");
@@ -317,8 +317,8 @@ int ldpmp_ts_structure_create(ldpmp_solver *s,
   }
   /* the glassy stiffness: the facet law's tangent at dt = 0 on the virgin
      state (E_V, E_D: every unit instantaneous) */
-  rc = ldpmp_lattice_evaluate(ts->lat, ts->u, 0.0, LDPMP_TANGENT_LAW, ts->f,
-                              ts->kfull, NULL);
+  rc = ldpmp_lattice_evaluate(ts->lat, ts->u, 0.0, LDPMP_LATTICE_TANGENT_LAW,
+                              ts->f, ts->kfull, NULL);
   if (rc) {
     goto fail;
   }
@@ -354,8 +354,8 @@ int ldpmp_ts_structure_create(ldpmp_solver *s,
     goto fail;
   }
   if (ts->boundaries) {
-    ldpmp_integrator_options io;
-    ldpmp_integrator_options_defaults(&io);
+    ldpmp_facet_integrator_options io;
+    ldpmp_facet_integrator_options_defaults(&io);
     for (size_t q = 0; q < ts->nmat && !rc; q++) {
       rc = ldpmp_facet_integrator_create(ts->mat[q].m,
                                          LDPMP_FACET_INTEGRATOR_EXPLICIT, &io,
