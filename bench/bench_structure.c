@@ -14,6 +14,9 @@
  * bound is printed beside it: a target finer than the finest run costs at
  * least that run's CPU (ratio >= ...), one coarser than the coarsest run
  * at most the coarsest run's (ratio <= ...).
+ * The grid sweep goes down to 2048 (linear) and 4096 (Eyring) steps per
+ * decade so that the 1e-8 linear and 1e-6 Eyring targets are bracketed by
+ * measured runs (about 75 s of CPU for the finest Eyring grid).
  * Targets of the issue: at 1e-6 linear >= 3x, Eyring >= 30x; at 1e-8
  * linear >= 10x; at 1e-3 no slower (ratio >= 1). */
 #define _POSIX_C_SOURCE 200809L
@@ -93,11 +96,15 @@ static int run_chain(const ldpmp_mesh *M, int eyring) {
   printf("%s chain: reference (structure, rtol 1e-10): %ld steps, %.2f s\n",
          lab, ref.steps, ref.cpu);
   curve g = {{0}, {0}, 0}, s = {{0}, {0}, 0};
-  printf("  %-10s %10s %10s %8s %8s %8s %8s %8s %10s\n", "method",
+  printf("  %-10s %10s %10s %8s %8s %8s %8s %8s %10s %9s\n", "method",
          "setting", "error", "cpu_s", "steps", "RHS", "Newton", "fact",
-         "facet_ev");
-  const long nds[] = {4, 8, 16, 32, 64, 128, 256, 512};
-  int ng = eyring ? 7 : 8;
+         "facet_ev", "etf/ncf");
+  /* down to the finest grid whose error is below the finest target (1e-8
+     linear: second order, 2048 steps per decade; 1e-6 Eyring: first
+     order, 4096), so that every verdict rests on an interpolation between
+     two measured runs */
+  const long nds[] = {4, 8, 16, 32, 64, 128, 256, 512, 1024, 2048, 4096};
+  int ng = eyring ? 11 : 10;
   for (int k = 0; k < ng; k++) {
     if (vs_run_grid(M, &mat, nds[k], &r)) {
       printf("grid failed: %s\n", ldpmp_error_message());
@@ -122,9 +129,10 @@ static int run_chain(const ldpmp_mesh *M, int eyring) {
     }
     s.err[s.n] = vs_error(r.u, ref.u);
     s.cpu[s.n++] = r.cpu;
-    printf("  %-10s %10.0e %10.3e %8.3f %8ld %8ld %8ld %8ld %10ld\n",
+    printf("  %-10s %10.0e %10.3e %8.3f %8ld %8ld %8ld %8ld %10ld %4ld/%-4ld\n",
            "structure", rt[k], s.err[s.n - 1], r.cpu, r.steps, r.rhs,
-           r.newton, r.factorizations, r.facet_evals);
+           r.newton, r.factorizations, r.facet_evals, r.err_test_fails,
+           r.conv_fails);
   }
   const double targets[] = {1e-3, 1e-6, 1e-8};
   const double goal_lin[] = {1.0, 3.0, 10.0}, goal_ey[] = {1.0, 30.0, 0.0};
