@@ -18,12 +18,13 @@
  *   K_g,rr u_r = f_ext,r(t) - [T^T f_int(u_p(t), y)]_r,
  * and the rate equations (Eqs. 10-12) give
  *   de_mu/dt = sigma_mu / (E_mu theta_mu a_sigma(|sigma_D|)).
- * CVODE BDF, Newton with the facet-local Jacobian at fixed displacements
- * (a diagonal plus a rank-one term per facet) solved directly by
- * Sherman-Morrison (default: a modified Newton method, the coupling of the
- * facets through equilibrium left to the iteration); or, with krylov set,
- * Newton-Krylov: SPGMR with difference-quotient Jacobian-vector products,
- * preconditioned by that facet-local Jacobian.
+ * CVODE BDF, Newton on the exact Jacobian (default): the Newton matrix
+ * condensed on the displacements, factorised by KLU when CVODE rebuilds
+ * it (with the Eyring shift from Jacobian data re-evaluated at every
+ * rebuild), the facet-local part (a diagonal plus a rank-one term per
+ * facet) inverted by Sherman-Morrison; or, with krylov set, Newton-Krylov:
+ * SPGMR with difference-quotient Jacobian-vector products, preconditioned
+ * by the facet-local Jacobian.
  *
  * Valid range: the V-D split, no facet on a fracture, friction or
  * compaction boundary. With fracture or compaction on, the state is checked
@@ -46,8 +47,8 @@ typedef struct {
                         scale (the RMS deviatoric facet strain of the
                         glassy response at the largest segment-end load) */
   long max_steps;  /**< internal steps per advance (default 1000000) */
-  int krylov;      /**< 0 (default): Newton with the facet-local Jacobian
-                        solved directly; nonzero: SPGMR (Newton-Krylov) */
+  int krylov;      /**< 0 (default): Newton on the exact Jacobian solved
+                        directly; nonzero: SPGMR (Newton-Krylov) */
   int precondition; /**< with krylov: nonzero (default): facet-local
                          preconditioner */
   int max_krylov;  /**< with krylov: SPGMR Krylov dimension (default 5) */
