@@ -43,7 +43,8 @@ grep -m1 'edge cut' "$w/log2" | sed 's/^ldpmp: linear solver (petsc): /partition
 sums() { awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; next }
   { f += $h["facet_seconds"]; a += $h["assembly_seconds"]; it += $h["newton_iterations"]; n++ }
   END { printf "%.6g %.6g %d %d\n", f, a, it, n }' "$1"; }
-lin() { sed -n 's/.*factorisations (\([0-9.e+-]*\) s), [0-9]* solves (\([0-9.e+-]*\) s).*/\1 \2/p' "$1" | tail -1; }
+lin() { sed -n 's/.*factorisations (\([0-9.e+-]*\) s), [0-9]* solves (\([0-9.e+-]*\) s.*/\1 \2/p' "$1" | tail -1; }
+kits() { sed -n 's/.*solves ([0-9.e+-]* s, \([0-9]*\) Krylov iterations.*/\1/p' "$1" | tail -1; }
 set -- $(sums "$w/p1/b/run.csv") $(lin "$w/log1") $(sums "$w/p2/b/run.csv") $(lin "$w/log2")
 bytes=$(sed -n 's/.*ranks: \([0-9.e+]*\) bytes.*/\1/p' "$w/log2" | tail -1)
 gath=$(sed -n 's/.*and \([0-9.e+]*\) bytes of facet states gathered.*/\1/p' "$w/log2" | tail -1)
@@ -51,7 +52,8 @@ cut=$(sed -n 's/.*edge cut \([0-9]*\) of \([0-9]*\).*/\1/p' "$w/log2" | head -1)
 dofs=$(sed -n 's/.*solver: \([0-9]*\) nodes, \([0-9]*\) facets, \([0-9]*\) unknowns.*/\1 \2 \3/p' "$w/log1" | head -1)
 awk -v f1="$1" -v a1="$2" -v fa1="$5" -v so1="$6" \
     -v f2="$7" -v a2="$8" -v fa2="${11}" -v so2="${12}" -v it="$9" -v steps="${10}" \
-    -v bytes="${bytes:-0}" -v gath="${gath:-0}" -v cut="${cut:-0}" -v dofs="$dofs" 'BEGIN {
+    -v bytes="${bytes:-0}" -v gath="${gath:-0}" -v cut="${cut:-0}" -v dofs="$dofs" \
+    -v k1="$(kits "$w/log1")" -v k2="$(kits "$w/log2")" 'BEGIN {
   split(dofs, d, " "); nodes = d[1]; facets = d[2]; unknowns = d[3]
   L1 = fa1 + so1; L2 = fa2 + so2
   printf "phase          1 rank (s)  2 ranks (s)  speed-up  efficiency T1/(2 T2)\n"
@@ -60,6 +62,7 @@ awk -v f1="$1" -v a1="$2" -v fa1="$5" -v so1="$6" \
   printf "linear solve   %10.4g  %11.4g  %8.3f  %6.3f  (PC set-up + KSP solves)\n", L1, L2, L1 / L2, L1 / (2 * L2)
   printf "  PC set-up    %10.4g  %11.4g  %8.3f  %6.3f\n", fa1, fa2, fa1 / fa2, fa1 / (2 * fa2)
   printf "  KSP solves   %10.4g  %11.4g  %8.3f  %6.3f\n", so1, so2, so1 / so2, so1 / (2 * so2)
+  if (k1 > 0 && k2 > 0) printf "  Krylov iterations %d (1 rank), %d (2 ranks); seconds per iteration %.4g, %.4g: efficiency per iteration %.3f\n", k1, k2, so1 / k1, so2 / k2, (so1 / k1) / (2 * so2 / k2)
   # per residual evaluation (iterations + 1 per step)
   ev = (it + steps) / steps
   # ghost model: each cut edge needs at most one node (6 doubles) across,

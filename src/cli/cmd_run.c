@@ -676,11 +676,12 @@ int ldpmp_cmd_run(int argc, char **argv) {
   ldpmp_linsolve_stats lst;
   ldpmp_solver_linear_stats(solver, &lst);
   ldpmp_log_info("done: %ld steps; linear solver %s: %ld analyses, %ld "
-                 "factorisations (%.3g s), %ld solves (%.3g s); results in %s",
+                 "factorisations (%.3g s), %ld solves (%.3g s, %ld Krylov "
+                 "iterations); results in %s",
                  ldpmp_driver_current_step(driver),
                  ldpmp_linsolve_name(lst.active), lst.analyses,
                  lst.factorizations, lst.factor_seconds, lst.solves,
-                 lst.solve_seconds, dir);
+                 lst.solve_seconds, lst.iterations, dir);
   if ((rc = ldpmp_cli_report_dissipation(path, &meta, &cfg, &spec, &mats,
                                           lat, obs.dissipated)) != 0) {
     goto fail;
