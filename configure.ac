@@ -118,6 +118,12 @@ AS_IF([test $have_petsc = yes], [
   # for ldpmp's code; the adapter alone is compiled with them
   PETSC_CFLAGS=`echo " $PETSC_CFLAGS" | sed 's/ -I/ -isystem /g'`
   AC_DEFINE([LDPMP_HAVE_PETSC], [1], [Define to 1 to build the PETSc linear-solver backend.])
+  # the structure integrator on PETSc vectors: SUNDIALS' nvecpetsc (Debian:
+  # libsundials-dev, built against the same PETSc)
+  AC_CHECK_LIB([sundials_nvecpetsc], [N_VMake_Petsc],
+    [PETSC_LIBS="-lsundials_nvecpetsc $PETSC_LIBS"],
+    [LDPMP_MISSING([SUNDIALS library libsundials_nvecpetsc], [libsundials-dev])],
+    [$PETSC_LIBS $SUNDIALS_LIBS -lm])
   AC_CHECK_PROGS([MPIEXEC], [mpiexec mpirun])
 ], [PETSC_CFLAGS=""; PETSC_LIBS=""])
 AC_MSG_CHECKING([for the PETSc backend])

@@ -213,10 +213,10 @@ cfg ss "" "$TENSION" "" | sed 's/backend = "petsc";/backend = "suitesparse";/' >
 mpirun2 -q run "$w/ss.cfg" >/dev/null 2>"$w/err"; rc=$?
 [ $rc -eq 2 ] && grep -q "ss.cfg:[0-9]*: solver.backend: expected \"petsc\" on 2 MPI ranks" "$w/err" && [ ! -e "$w/out" ]
 ok $? "2 ranks with the SuiteSparse backend: exit 2 naming solver.backend (exit $rc)"
-cfg st "$VISCO" "$CREEP" 'time_integration = "structure";' > "$w/st.cfg"
+cfg st "$VISCO" "$CREEP" 'time_integration = "adaptive";' > "$w/st.cfg"
 mpirun2 -q run "$w/st.cfg" >/dev/null 2>"$w/err"; rc=$?
-[ $rc -eq 2 ] && grep -q "st.cfg:[0-9]*: solver.time_integration: expected \"grid\" on 2 MPI ranks" "$w/err" && [ ! -e "$w/out" ]
-ok $? "2 ranks with the structure-level integrator: exit 2 (exit $rc)"
+[ $rc -eq 2 ] && grep -q "st.cfg:[0-9]*: solver.time_integration: expected \"grid\" or \"structure\" on 2 MPI ranks" "$w/err" && [ ! -e "$w/out" ]
+ok $? "2 ranks with the adaptive step: exit 2 (exit $rc)"
 cfg ee "$VISCO" "$CREEP" "" > "$w/ee.cfg"
 mpirun2 -q run --error-estimate "$w/ee.cfg" >/dev/null 2>"$w/err"; rc=$?
 [ $rc -eq 2 ] && grep -q -- "--error-estimate: not available on 2 MPI ranks" "$w/err" && [ ! -e "$w/out" ]

@@ -92,9 +92,10 @@ int ldpmp_cli_read_solver_backend(const ldpmp_input *in,
                                "process)", ranks);
     }
     const char *ti = ldpmp_input_string(in, "solver.time_integration");
-    if (strcmp(ti, "grid") != 0) {
+    if (strcmp(ti, "grid") != 0 && strcmp(ti, "structure") != 0) {
       return ldpmp_input_error(in, "solver.time_integration",
-                               "expected \"grid\" on %d MPI ranks (the "
+                               "expected \"grid\" or \"structure\" on %d "
+                               "MPI ranks (the "
                                "\"%s\" scheme is not distributed yet: run "
                                "it on one process)", ranks, ti);
     }
@@ -125,13 +126,6 @@ int ldpmp_cli_read_solver_backend(const ldpmp_input *in,
                              "expected no SuiteSparse library with "
                              "solver.backend = \"petsc\" (choose "
                              "solver.petsc.pc)");
-  }
-  if (strcmp(ldpmp_input_string(in, "solver.time_integration"),
-             "structure") == 0) {
-    ldpmp_log_warn("solver.backend = \"petsc\" with solver.time_integration "
-                   "= \"structure\": the structure-level integrator "
-                   "factorises its glassy stiffness with SuiteSparse "
-                   "(CHOLMOD) whatever the backend");
   }
   ldpmp_linsolve_petsc_options *o = &so->petsc;
   snprintf(o->ksp, sizeof o->ksp, "%s",

@@ -48,10 +48,14 @@ const char *ldpmp_strerror(int status) {
 
 int ldpmp_error_raise(int status, const char *file, int line, const char *fmt,
                       ...) {
+  /* formatted apart first: an argument may be ldpmp_error_message()
+     itself (a cause wrapped in its context) */
+  char msg[sizeof error_message];
   va_list ap;
   va_start(ap, fmt);
-  vsnprintf(error_message, sizeof error_message, fmt, ap);
+  vsnprintf(msg, sizeof msg, fmt, ap);
   va_end(ap);
+  memcpy(error_message, msg, sizeof error_message);
   snprintf(error_location, sizeof error_location, "%s:%d",
            file ? file : "?", line);
   error_status = status;

@@ -18,13 +18,14 @@ if LDPMP_PETSC
 # the PETSc adapter, alone compiled with PETSc's and MPI's flags
 noinst_LTLIBRARIES += libldpmp_petsc.la
 libldpmp_petsc_la_SOURCES = src/solver/linsolve_petsc.c \
-	src/solver/linsolve_petsc_dist.c src/solver/linsolve_petsc_impl.h
+	src/solver/linsolve_petsc_dist.c src/solver/linsolve_petsc_impl.h \
+	src/solver/ts_structure_petsc.c
 libldpmp_petsc_la_CPPFLAGS = $(LDPMP_SRC_CPPFLAGS) $(PETSC_CFLAGS)
 libldpmp_petsc_la_CFLAGS = $(AM_CFLAGS) $(LDPMP_VISIBILITY_CFLAGS)
 libldpmp_la_LIBADD += libldpmp_petsc.la
 endif
 EXTRA_DIST += src/solver/linsolve_petsc.c src/solver/linsolve_petsc_dist.c \
-	src/solver/linsolve_petsc_impl.h
+	src/solver/linsolve_petsc_impl.h src/solver/ts_structure_petsc.c
 check_PROGRAMS += tests/test_solver
 tests_test_solver_SOURCES = tests/test_solver.c tests/mesh_util.h
 tests_test_solver_LDADD = libldpmp.la $(LDPMP_DEPS_LIBS)
@@ -37,8 +38,10 @@ TESTS += tests/test_solver_shift
 check_PROGRAMS += tests/test_linsolve_petsc
 tests_test_linsolve_petsc_SOURCES = tests/test_linsolve_petsc.c tests/mesh_util.h
 tests_test_linsolve_petsc_LDADD = libldpmp.la $(LDPMP_DEPS_LIBS)
-TESTS += tests/test_linsolve_petsc tests/test_run_petsc.sh tests/test_run_mpi.sh
-EXTRA_DIST += tests/test_run_petsc.sh tests/test_run_mpi.sh
+TESTS += tests/test_linsolve_petsc tests/test_run_petsc.sh tests/test_run_mpi.sh \
+	tests/test_run_structure_mpi.sh
+EXTRA_DIST += tests/test_run_petsc.sh tests/test_run_mpi.sh \
+	tests/test_run_structure_mpi.sh
 check_PROGRAMS += tests/test_ts_structure
 tests_test_ts_structure_SOURCES = tests/test_ts_structure.c tests/mesh_util.h \
 	verification/common/vstructure.h \
@@ -72,3 +75,6 @@ EXTRA_DIST += tests/test_creep50y.sh examples/creep-50y/creep-50y.cfg \
 ## linear solve) and communication per step against the edge cut
 BENCH_SCRIPTS_RUN += bench/bench_mpi.sh
 EXTRA_DIST += bench/bench_mpi.sh
+## make bench: the structure integrator serial vs PETSc on 1 and 2 ranks
+BENCH_SCRIPTS_RUN += bench/bench_structure_mpi.sh
+EXTRA_DIST += bench/bench_structure_mpi.sh

@@ -218,8 +218,16 @@ int ldpmp_ts_structure_create(ldpmp_solver *s,
     free(ts);
     return LDPMP_ERROR(LDPMP_ENOMEM, "structure integrator");
   }
-  /* vectors and linear solvers */
-  ts->cv->bk = ts_structure_backend_serial();
+  /* vectors and linear solvers: solver.backend's */
+  ts->cv->bk = s->opt.backend == LDPMP_LINSOLVE_BACKEND_PETSC
+                   ? ts_structure_backend_petsc()
+                   : ts_structure_backend_serial();
+  if (ts->cv->bk == NULL) {
+    free(ts->cv);
+    free(ts);
+    return LDPMP_ERROR(LDPMP_EUNSUPPORTED, "structure integrator: the petsc "
+                       "backend is not built in");
+  }
   ts->s = s;
   ts->lat = s->lat;
   ts->mesh = ldpmp_lattice_mesh(s->lat);
@@ -666,7 +674,9 @@ int ldpmp_ts_structure_advance(ldpmp_ts_structure *ts, double t_out,
     }
   }
   /* hand the state at t_out to the solver and the lattice */
-  ldpmp_lattice_assemble_forces(ts->lat, ts->sig, ts->f);
+  if ((rc = ts_structure_forces(ts)) != 0) {
+    return rc;
+  }
   ldpmp_solver_contract_(s, ts->f, ts->g);
   double dw = 0.0;
   for (size_t e = 0; e < ts->next; e++) {

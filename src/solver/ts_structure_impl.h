@@ -99,6 +99,10 @@ void ts_structure_nvector_kernels(struct _generic_N_Vector *v);
 /* CPU time of the process, s */
 double ts_structure_cpu_seconds(void);
 
+/* ts->f: the internal forces of the facet stresses ts->sig (summed over
+ * the ranks of a distributed run) */
+int ts_structure_forces(ldpmp_ts_structure *ts);
+
 /* Equilibrium at time t for viscous state y: ts->v (extended values),
  * ts->u, ts->eps (facet strains), ts->sig (facet stresses). */
 int ts_structure_equilibrium(ldpmp_ts_structure *ts, double t,

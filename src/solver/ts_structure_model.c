@@ -51,6 +51,13 @@ static void facet_stresses(const ldpmp_ts_structure *ts, const double *y,
   }
 }
 
+int ts_structure_forces(ldpmp_ts_structure *ts) {
+  ldpmp_lattice_assemble_forces(ts->lat, ts->sig, ts->f);
+  /* distributed: each rank assembled its elements */
+  return ts->s->comm ? ldpmp_comm_sum(ts->s->comm, ts->f, ts->ndof)
+                     : LDPMP_SUCCESS;
+}
+
 /* Equilibrium at time t for viscous state y: ts->v (extended values),
  * ts->u, ts->eps (facet strains), ts->sig (facet stresses). */
 int ts_structure_equilibrium(ldpmp_ts_structure *ts, double t,
@@ -73,7 +80,10 @@ int ts_structure_equilibrium(ldpmp_ts_structure *ts, double t,
   }
   double c1 = ts_structure_cpu_seconds();
   facet_stresses(ts, y, ts->eps, ts->sig);
-  ldpmp_lattice_assemble_forces(ts->lat, ts->sig, ts->f);
+  int rcf = ts_structure_forces(ts);
+  if (rcf) {
+    return rcf;
+  }
   ldpmp_solver_contract_(s, ts->f, ts->g);
   for (size_t r = 0; r < ts->nred; r++) {
     size_t e = (size_t)s->reduced_ext[r];
@@ -348,7 +358,11 @@ int ts_structure_newton_solve(ldpmp_ts_structure *ts, double gamma,
     sk[2] = P[1];
     sk[3] = P[2];
   }
-  ldpmp_lattice_assemble_forces(ts->lat, ts->sig, ts->f);
+  if (ts_structure_forces(ts)) {
+    snprintf(ts->fail_msg, sizeof ts->fail_msg, "Newton solve: %s",
+             ldpmp_error_message());
+    return 1;
+  }
   ldpmp_solver_contract_(s, ts->f, ts->g);
   for (size_t r2 = 0; r2 < ts->nred; r2++) {
     ts->b[r2] = ts->g[s->reduced_ext[r2]];

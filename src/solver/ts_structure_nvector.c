@@ -13,6 +13,8 @@
  * documentation); the rest keep the library's implementation. Reductions
  * use four partial sums: results differ from the library's in the last
  * bits only. */
+#include "config.h"
+
 #include <math.h>
 #include <stddef.h>
 
@@ -296,3 +298,9 @@ static const ts_structure_backend_ops serial_ops = {
 const ts_structure_backend_ops *ts_structure_backend_serial(void) {
   return &serial_ops;
 }
+
+#ifndef LDPMP_HAVE_PETSC
+const ts_structure_backend_ops *ts_structure_backend_petsc(void) {
+  return NULL;
+}
+#endif
