@@ -29,37 +29,39 @@ sed -e "s/{ duration = 3.156e8; steps = 40; growth = 1.5; }/{ duration = $hold; 
     "$top_srcdir/examples/creep/creep.cfg" > "$w/ser.cfg"
 echo 'solver = { time_integration = "structure"; time_rtol = 1e-6; };' >> "$w/ser.cfg"
 sed 's/^solver = { /solver = { backend = "petsc"; /' "$w/ser.cfg" > "$w/petsc.cfg"
-# CPU time (user + system of the run and all its processes) and wall time
+# CPU time (user + system of the run and all its processes) and wall time;
+# $1 the log file
 run() {
   python3 - "$@" <<'PY'
 import resource, subprocess, sys, time
 t = time.time()
-rc = subprocess.run(sys.argv[1:], stdout=subprocess.DEVNULL,
-                    stderr=open(sys.argv[-1] + ".log", "w")).returncode
+rc = subprocess.run(sys.argv[2:], stdout=subprocess.DEVNULL,
+                    stderr=open(sys.argv[1], "w")).returncode
 r = resource.getrusage(resource.RUSAGE_CHILDREN)
 print("%d %.3f %.3f" % (rc, r.ru_utime + r.ru_stime, time.time() - t))
 PY
 }
 echo "load before: $(cut -d' ' -f1-3 /proc/loadavg) on $(getconf _NPROCESSORS_ONLN) cores"
-set -- $(run "$LDPMP" run -o "$w/ser" "$w/ser.cfg"); rs=$1 cs=$2 ws=$3
-set -- $(run "$LDPMP" run -o "$w/p1" "$w/petsc.cfg"); r1=$1 c1=$2 w1=$3
-set -- $(run timeout 3600 "$MPIEXEC" --oversubscribe -n 2 "$LDPMP" run -o "$w/p2" "$w/petsc.cfg"); r2=$1 c2=$2 w2=$3
+set -- $(run "$w/ser.log" "$LDPMP" run -o "$w/ser" "$w/ser.cfg"); rs=$1 cs=$2 ws=$3
+set -- $(run "$w/p1.log" "$LDPMP" run -o "$w/p1" "$w/petsc.cfg"); r1=$1 c1=$2 w1=$3
+set -- $(run "$w/p2.log" timeout 3600 "$MPIEXEC" --oversubscribe -n 2 "$LDPMP" run -o "$w/p2" "$w/petsc.cfg"); r2=$1 c2=$2 w2=$3
 echo "load after:  $(cut -d' ' -f1-3 /proc/loadavg)"
 if [ "$rs" != 0 ] || [ "$r1" != 0 ] || [ "$r2" != 0 ]; then
   echo "bench_structure_mpi: a run failed (exit $rs, $r1, $r2)"
-  tail -3 "$w/ser.cfg.log" "$w/petsc.cfg.log"; exit 1
+  tail -3 "$w/ser.log" "$w/p1.log" "$w/p2.log"; exit 1
 fi
-grep -m1 'solver:' "$w/ser.cfg.log" | sed 's/^ldpmp: /problem: /'
-grep -m1 'time integration' "$w/ser.cfg.log" | sed 's/^ldpmp: //'
+grep -m1 'solver:' "$w/ser.log" | sed 's/^ldpmp: /problem: /'
+grep -m1 'time integration' "$w/ser.log" | sed 's/^ldpmp: //'
+grep -m1 'nvecpetsc' "$w/p2.log" | sed 's/^ldpmp: //'
 python3 - "$w" "$cs" "$ws" "$c1" "$w1" "$c2" "$w2" <<'PY'
 import csv, sys
 w = sys.argv[1]
 cs, ws, c1, w1, c2, w2 = map(float, sys.argv[2:])
 def col(name):
-    return [float(r["top_uz_disp_m"]) for r in csv.DictReader(open("%s/%s/run.csv" % (w, name)))]
+    return [float(r["top_uz_disp_m"]) for r in csv.DictReader(open("%s/%s/b/run.csv" % (w, name)))]
 s = col("ser")
 sc = max(abs(x) for x in s)
-steps = sum(int(r["cv_steps"]) for r in csv.DictReader(open(w + "/ser/run.csv")))
+steps = sum(int(r["cv_steps"]) for r in csv.DictReader(open(w + "/ser/b/run.csv")))
 print("CVODE steps (serial): %d" % steps)
 print("%-22s %10s %8s %10s %8s %14s" % ("backend", "CPU s", "CPU/ser", "wall s", "wall/ser", "max |du|/|u|"))
 for name, c, t, d in (("serial (SuiteSparse)", cs, ws, s), ("petsc, 1 process", c1, w1, col("p1")),
