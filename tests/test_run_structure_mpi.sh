@@ -49,7 +49,9 @@ CFG
 }
 
 # Largest difference of the platen displacement and force over the rows,
-# relative to their largest values; 1 if the row counts differ. Each run
+# relative to their largest values, and of the external work and the
+# dissipated energy relative to the final external work; 1 if the row
+# counts differ. Each run
 # keeps its global error within 10 time_rtol of the displacement (measured
 # in tests/test_ts_structure and test_run_structure.sh), so two runs of the
 # same problem at the same tolerance must agree within 20 time_rtol: that
@@ -62,15 +64,18 @@ import csv, sys
 a = list(csv.DictReader(open(sys.argv[1])))
 b = list(csv.DictReader(open(sys.argv[2])))
 if len(a) != len(b) or len(a) < 2:
-    print("1 1 1"); sys.exit()
+    print("1 1 1 1"); sys.exit()
 out = []
 for k in ("top_uz_disp_m", "top_uz_force_N"):
     sc = max(abs(float(r[k])) for r in a)
     out.append(max(abs(float(x[k]) - float(y[k])) for x, y in zip(a, b)) / sc)
-print("%.2e %.2e 0" % tuple(out))
+we = abs(float(a[-1]["external_work_J"]))
+out.append(max(abs(float(x[k]) - float(y[k])) for x, y in zip(a, b)
+               for k in ("external_work_J", "dissipated_J")) / we)
+print("%.2e %.2e %.2e 0" % tuple(out))
 PY
 }
-within() { awk -v d="$1" -v f="$2" -v c="$3" -v t="$4" 'BEGIN { exit !(c == 0 && d + 0 <= t && f + 0 <= t) }'; }
+within() { awk -v d="$1" -v f="$2" -v e="$3" -v c="$4" -v t="$5" 'BEGIN { exit !(c == 0 && d + 0 <= t && f + 0 <= t && e + 0 <= t) }'; }
 TOL=$(awk -v r=$RTOL 'BEGIN { printf "%.1e", 20 * r }')
 
 echo "1..6"
@@ -81,9 +86,9 @@ cfg p1 'backend = "petsc";' > "$w/p1.cfg"
 [ $rc1 -eq 0 ] && [ $rc2 -eq 0 ] && grep -q "state on PETSc vectors (nvecpetsc) over 1 rank" "$w/err_p1" &&
   ! grep -q "nvecpetsc" "$w/err_ser"
 ok $? "serial and PETSc structure runs (exit $rc1, $rc2), the PETSc one on nvecpetsc vectors ($(grep -m1 nvecpetsc "$w/err_p1" | head -c 240))"
-set -- $(diffs "$w/out/ser/run.csv" "$w/out/p1/run.csv" 2>/dev/null) 1 1 1
-within "$1" "$2" "$3" "$TOL"
-ok $? "PETSc on one process = serial backend: displacement to $1, force to $2 of their largest values (<= 20 time_rtol = $TOL)"
+set -- $(diffs "$w/out/ser/run.csv" "$w/out/p1/run.csv" 2>/dev/null) 1 1 1 1
+within "$1" "$2" "$3" "$4" "$TOL"
+ok $? "PETSc on one process = serial backend: displacement to $1, force to $2 of their largest values, energies to $3 of the external work (<= 20 time_rtol = $TOL)"
 awk -F, 'NR == 2 { u0 = $3 } END { exit !($3 < 1.05 * u0 && $3 < 0) }' "$w/out/p1/run.csv"
 ok $? "creep under the constant force on PETSc: the displacement grows ($(awk -F, 'NR == 2 { a = $3 } END { print a " -> " $3 " m" }' "$w/out/p1/run.csv"))"
 
@@ -100,8 +105,8 @@ else
   mpirun2 run "$w/p2.cfg" >/dev/null 2>"$w/err_p2"; rc=$?
   [ $rc -eq 0 ] && grep -q "over 2 ranks" "$w/err_p2"
   ok $? "structure integrator on 2 MPI ranks: exit $rc, state over 2 ranks ($(grep -m1 -i "error" "$w/err_p2" | head -c 200))"
-  set -- $(diffs "$w/out/p1/run.csv" "$w/out/p2/run.csv" 2>/dev/null) 1 1 1
-  within "$1" "$2" "$3" "$TOL"
-  ok $? "2 ranks = one process: displacement to $1, force to $2 of their largest values (<= $TOL)"
+  set -- $(diffs "$w/out/p1/run.csv" "$w/out/p2/run.csv" 2>/dev/null) 1 1 1 1
+  within "$1" "$2" "$3" "$4" "$TOL"
+  ok $? "2 ranks = one process: displacement to $1, force to $2 of their largest values, energies to $3 of the external work (<= $TOL)"
 fi
 [ $failed -eq 0 ]
