@@ -30,7 +30,13 @@
  * smoothers in place of Chebyshev-Jacobi, which needs a positive spectrum)
  * and boomeramg-ns (GMRES(100), BoomerAMG with nodal (6-DOF) coarsening,
  * HMIS, ext+i interpolation, strong threshold 0.5, l1-scaled Jacobi
- * relaxation, which stays finite on negative or small diagonals). Every
+ * relaxation, which stays finite on negative or small diagonals), and,
+ * on the softening problems only, split preconditioning
+ * (ldpmp_linsolve_factor_pc): GMRES on the tangent with GAMG or BoomerAMG
+ * built on a symmetric positive definite matrix, the secant tangent of the
+ * same state (gamg-secant, boomeramg-secant) or the elastic tangent
+ * (gamg-elastic, boomeramg-elastic; what pc = gamg-spd keeps is the last
+ * tangent CG converged on). Every
  * Krylov solve to |r| <= 1e-8 |b| on the unpreconditioned residual, at
  * most LDPMP_BENCH_PETSC_MAXIT (default 300) iterations; the true
  * residual |Kx - b| / |b| is recomputed here and printed, and |b| with
@@ -136,6 +142,10 @@ typedef struct {
   int *cp, *ri;
   double *kv, *b, *x;
   long *dof;
+  int *src;          /* per reduced entry: its position in the lattice's */
+  double *pv[3];     /* preconditioner matrices (NULL: not made): [1] the
+                        secant tangent at the same state, [2] the elastic
+                        tangent */
 } reduced;
 
 static void reduced_free(reduced *r) {
@@ -145,6 +155,9 @@ static void reduced_free(reduced *r) {
   free(r->b);
   free(r->x);
   free(r->dof);
+  free(r->src);
+  free(r->pv[1]);
+  free(r->pv[2]);
 }
 
 /* rhs: the Newton residual -f at the free DOFs (f = the lattice's internal
@@ -163,6 +176,8 @@ static void reduce(const ldpmp_mesh *M, size_t nd, const int *cp,
   r->cp = calloc(r->n + 1, sizeof(int));
   r->ri = malloc((size_t)cp[nd] * sizeof(int));
   r->kv = malloc((size_t)cp[nd] * sizeof(double));
+  r->src = malloc((size_t)cp[nd] * sizeof(int));
+  r->pv[0] = r->pv[1] = r->pv[2] = NULL;
   r->b = malloc(r->n * sizeof(double));
   r->x = malloc(r->n * sizeof(double));
   int q = 0;
@@ -174,6 +189,7 @@ static void reduce(const ldpmp_mesh *M, size_t nd, const int *cp,
     for (int p = cp[j]; p < cp[j + 1]; p++) {
       if (red[ri[p]] >= 0) {
         r->ri[q] = (int)red[ri[p]];
+        r->src[q] = p;
         r->kv[q++] = kv[p];
       }
     }
@@ -190,6 +206,9 @@ typedef struct {
   ldpmp_linsolve_backend backend;
   ldpmp_linsolve_kind kind;
   const char *ksp, *pc, *options;
+  int pmat; /* 0: preconditioner of the tangent itself; 1: of the secant
+               tangent at the same state, 2: of the elastic tangent
+               (ldpmp_linsolve_factor_pc) */
 } solver_case;
 
 typedef struct {
@@ -297,7 +316,8 @@ static result run_case(const solver_case *c, const ldpmp_mesh *M,
   ldpmp_linsolve *ls = NULL;
   double t0 = wall(), c0 = cpu();
   out.rc = ldpmp_linsolve_create_from(NULL, &cfg, &ls);
-  out.rc = out.rc ? out.rc : ldpmp_linsolve_factor(ls, r->kv);
+  out.rc = out.rc ? out.rc
+                  : ldpmp_linsolve_factor_pc(ls, r->kv, r->pv[c->pmat]);
   double t1 = wall(), c1 = cpu();
   out.rc = out.rc ? out.rc : ldpmp_linsolve_solve(ls, r->b, r->x);
   double t2 = wall(), c2 = cpu();
@@ -455,25 +475,37 @@ int main(int argc, char **argv) {
                        : 100000;
   const solver_case cases[] = {
       {"cholmod", LDPMP_LINSOLVE_BACKEND_SUITESPARSE, LDPMP_LINSOLVE_CHOLMOD,
-       NULL, NULL, NULL},
+       NULL, NULL, NULL, 0},
       {"umfpack", LDPMP_LINSOLVE_BACKEND_SUITESPARSE, LDPMP_LINSOLVE_UMFPACK,
-       NULL, NULL, NULL},
+       NULL, NULL, NULL, 0},
       {"mumps-lu", LDPMP_LINSOLVE_BACKEND_PETSC, LDPMP_LINSOLVE_AUTO, "gmres",
-       "mumps", NULL},
+       "mumps", NULL, 0},
       {"mumps-cholesky", LDPMP_LINSOLVE_BACKEND_PETSC, LDPMP_LINSOLVE_AUTO,
-       "gmres", "mumps", "-pc_type cholesky"},
+       "gmres", "mumps", "-pc_type cholesky", 0},
       {"gamg-cg", LDPMP_LINSOLVE_BACKEND_PETSC, LDPMP_LINSOLVE_AUTO, "cg",
-       "gamg", NULL},
+       "gamg", NULL, 0},
       {"gamg-gmres", LDPMP_LINSOLVE_BACKEND_PETSC, LDPMP_LINSOLVE_AUTO,
-       "gmres", "gamg", NULL},
+       "gmres", "gamg", NULL, 0},
       {"gamg-ns", LDPMP_LINSOLVE_BACKEND_PETSC, LDPMP_LINSOLVE_AUTO, "gmres",
-       "gamg", GAMG_NS},
+       "gamg", GAMG_NS, 0},
       {"boomeramg-cg", LDPMP_LINSOLVE_BACKEND_PETSC, LDPMP_LINSOLVE_AUTO, "cg",
-       "hypre", NULL},
+       "hypre", NULL, 0},
       {"boomeramg-gmres", LDPMP_LINSOLVE_BACKEND_PETSC, LDPMP_LINSOLVE_AUTO,
-       "gmres", "hypre", NULL},
+       "gmres", "hypre", NULL, 0},
       {"boomeramg-ns", LDPMP_LINSOLVE_BACKEND_PETSC, LDPMP_LINSOLVE_AUTO,
-       "gmres", "hypre", HYPRE_NS}};
+       "gmres", "hypre", HYPRE_NS, 0},
+      /* GMRES on the tangent, the AMG built on an SPD matrix (softening
+         problems only): the secant tangent of the same state, or the
+         elastic tangent (what pc = auto keeps: the last tangent CG
+         converged on) */
+      {"gamg-secant", LDPMP_LINSOLVE_BACKEND_PETSC, LDPMP_LINSOLVE_AUTO,
+       "gmres", "gamg", NULL, 1},
+      {"gamg-elastic", LDPMP_LINSOLVE_BACKEND_PETSC, LDPMP_LINSOLVE_AUTO,
+       "gmres", "gamg", NULL, 2},
+      {"boomeramg-secant", LDPMP_LINSOLVE_BACKEND_PETSC,
+       LDPMP_LINSOLVE_AUTO, "gmres", "hypre", NULL, 1},
+      {"boomeramg-elastic", LDPMP_LINSOLVE_BACKEND_PETSC,
+       LDPMP_LINSOLVE_AUTO, "gmres", "hypre", NULL, 2}};
   const int ncase = (int)(sizeof cases / sizeof cases[0]);
   const char *problems[] = {"elastic", "softening", "band"};
   if (!ldpmp_linsolve_petsc_ops()) {
@@ -516,6 +548,29 @@ int main(int argc, char **argv) {
                              kv, NULL);
       reduced r;
       reduce(M, nd, cp, ri, kv, f, &r);
+      int want[3] = {0, 0, 0};
+      for (int k = 0; k < ncase && problem > 0; k++) {
+        want[cases[k].pmat] |=
+            listed("LDPMP_BENCH_PETSC_SOLVERS", cases[k].label,
+                   cases[k].label);
+      }
+      for (int w = 1; w < 3; w++) {
+        if (!want[w]) {
+          continue;
+        }
+        /* the secant tangent at the stretched state, or the elastic one
+           (zero displacement) */
+        if (w == 2) {
+          memset(u, 0, nd * sizeof(double));
+        }
+        ldpmp_lattice_evaluate(L, u, 0.0, LDPMP_LATTICE_TANGENT_LAW, f, kv,
+                               NULL);
+        size_t q = (size_t)r.cp[r.n];
+        r.pv[w] = malloc((q + 1) * sizeof(double));
+        for (size_t p = 0; p < q; p++) {
+          r.pv[w][p] = kv[r.src[p]];
+        }
+      }
       free(u);
       free(f);
       free(kv);
@@ -533,6 +588,10 @@ int main(int argc, char **argv) {
         snprintf(pl, sizeof pl, "%s:%s", pname, c->label);
         if (listed("LDPMP_BENCH_PETSC_SKIP", "", pl)) {
           continue;
+        }
+        if ((problem > 0 && !r.pv[c->pmat] && c->pmat) ||
+            (problem == 0 && c->pmat)) {
+          continue; /* SPD preconditioner matrices: softening only */
         }
         if (problem > 0 && c->options && strstr(c->options, "cholesky")) {
           continue; /* reads one triangle: not for a non-symmetric K */

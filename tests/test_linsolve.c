@@ -2,8 +2,8 @@
  * tangents on the softening branch.
  * 1. The rule picks what docs/formulation.md ("Linear solver on the
  *    softening branch") and docs/input.md say: CHOLMOD for a symmetric
- *    positive definite matrix, otherwise KLU below 3000 unknowns and
- *    UMFPACK from 3000; the library actually used by an `auto` solver on
+ *    positive definite matrix, otherwise KLU below 750 unknowns and
+ *    UMFPACK from 750; the library actually used by an `auto` solver on
  *    such matrices is that one, and its solution solves the system.
  * 2. On a softening tension prism, Newton with the symmetrised consistent
  *    tangent and with the secant tangent converges to the state of Newton
@@ -22,7 +22,7 @@
 #include "tap.h"
 
 /* documented threshold (docs/formulation.md, docs/input.md) */
-#define DOC_KLU_MAX 3000
+#define DOC_KLU_MAX 750
 
 /* tridiagonal n x n: diagonal d(i), sub-diagonal lo, super-diagonal up */
 typedef struct {

@@ -21,6 +21,8 @@
    preconditioner for an SPD (elastic) tangent and for a softening one */
 #define DOC_PC_SPD "gamg"
 #define DOC_PC_SOFTENING "mumps"
+/* the shift that makes K - s I indefinite for the gamg-spd case */
+#define SPD_SHIFT 0.1
 
 static void kmul(size_t n, const int *cp, const int *ri, const double *v,
                  const double *x, double *y) {
@@ -81,10 +83,38 @@ static void reduce(size_t nd, const int *cp, const int *ri, const double *kv,
 const char *__asan_default_options(void);
 const char *__asan_default_options(void) { return "fast_unwind_on_malloc=0"; }
 
+/* ks = K - frac * mean|diag(K)| I (a malloc'd copy of r's values) */
+static double *shifted(const reduced *r, double frac) {
+  double *ks = malloc(((size_t)r->cp[r->n] + 1) * sizeof(double));
+  double dmean = 0.0;
+  for (size_t j = 0; j < r->n; j++) {
+    for (int p = r->cp[j]; p < r->cp[j + 1]; p++) {
+      dmean += r->ri[p] == (int)j ? fabs(r->kv[p]) / (double)r->n : 0.0;
+    }
+  }
+  for (size_t j = 0; j < r->n; j++) {
+    for (int p = r->cp[j]; p < r->cp[j + 1]; p++) {
+      ks[p] = r->kv[p] - (r->ri[p] == (int)j ? frac * dmean : 0.0);
+    }
+  }
+  return ks;
+}
+
+/* the largest |K x - b| relative to the largest |b| */
+static double rel_residual(const reduced *r, const double *k, const double *x,
+                           const double *b, double *y) {
+  kmul(r->n, r->cp, r->ri, k, x, y);
+  double res = 0.0;
+  for (size_t i = 0; i < r->n; i++) {
+    res = fmax(res, fabs(y[i] - b[i]));
+  }
+  return res / maxabs(r->n, b);
+}
+
 int main(void) {
   /* OpenMPI's components stay loaded, so that their frames have names */
   setenv("OMPI_MCA_mca_base_component_disable_dlclose", "1", 0);
-  tap_plan(12);
+  tap_plan(14);
   /* the policy is built with or without PETSc */
   tap_ok(strcmp(ldpmp_linsolve_petsc_auto_pc(3000, 1), DOC_PC_SPD) == 0 &&
              strcmp(ldpmp_linsolve_petsc_auto_pc(1000000, 1), DOC_PC_SPD) ==
@@ -229,18 +259,7 @@ int main(void) {
        some): CG with GAMG fails on it, the solver moves to GMRES with
        MUMPS LU; the residual is recomputed here */
     {
-      double *ks = malloc((size_t)r.cp[r.n] * sizeof(double));
-      double dmean = 0.0;
-      for (size_t j = 0; j < r.n; j++) {
-        for (int p = r.cp[j]; p < r.cp[j + 1]; p++) {
-          dmean += r.ri[p] == (int)j ? fabs(r.kv[p]) / (double)r.n : 0.0;
-        }
-      }
-      for (size_t j = 0; j < r.n; j++) {
-        for (int p = r.cp[j]; p < r.cp[j + 1]; p++) {
-          ks[p] = r.kv[p] - (r.ri[p] == (int)j ? 0.5 * dmean : 0.0);
-        }
-      }
+      double *ks = shifted(&r, 0.5);
       ldpmp_linsolve_stats st = {0};
       int rc = ldpmp_linsolve_create_from(NULL, &cfg, &ls);
       rc = rc ? rc : ldpmp_linsolve_factor(ls, ks);
@@ -249,18 +268,72 @@ int main(void) {
         ldpmp_linsolve_get_stats(ls, &st);
       }
       ldpmp_linsolve_destroy(&ls);
-      kmul(r.n, r.cp, r.ri, ks, x, yr);
-      double res = 0.0;
-      for (size_t i = 0; i < r.n; i++) {
-        res = fmax(res, fabs(yr[i] - b[i]));
-      }
-      res /= maxabs(r.n, b);
+      double res = rel_residual(&r, ks, x, b, yr);
       tap_ok(rc == 0 && res < 1e-9 && st.factorizations == 2,
              "pc auto on an indefinite K - s I: GAMG-CG fails, MUMPS "
              "solves it (|Kx-b|/|b| = %.1e, %ld setups) (%s)", res,
              st.factorizations, rc ? ldpmp_error_message() : "ok");
       free(ks);
     }
+    /* split preconditioning (ldpmp_linsolve_factor_pc): GMRES on K with
+       the AMG built on P = K converges as GAMG on K does */
+    {
+      ldpmp_linsolve_petsc_options_defaults(&po);
+      snprintf(po.ksp, sizeof po.ksp, "gmres");
+      snprintf(po.pc, sizeof po.pc, "gamg");
+      po.rtol = 1e-10;
+      ldpmp_linsolve_stats st = {0};
+      int rc = ldpmp_linsolve_create_from(NULL, &cfg, &ls);
+      rc = rc ? rc : ldpmp_linsolve_factor_pc(ls, r.kv, r.kv);
+      rc = rc ? rc : ldpmp_linsolve_solve(ls, b, x);
+      if (ls) {
+        ldpmp_linsolve_get_stats(ls, &st);
+      }
+      ldpmp_linsolve_destroy(&ls);
+      double dx = 0.0;
+      for (size_t i = 0; i < r.n; i++) {
+        dx = fmax(dx, fabs(x[i] - x0[i]));
+      }
+      tap_ok(rc == 0 && st.iterations > 1 && st.iterations < 100 &&
+                 dx < 1e-6 * maxabs(r.n, x0),
+             "factor_pc(K, K): GMRES with the AMG of P, %ld iterations, "
+             "|x - x_cholmod|/|x| = %.1e (%s)", st.iterations,
+             dx / maxabs(r.n, x0), rc ? ldpmp_error_message() : "ok");
+    }
+    /* pc = gamg-spd: GAMG-CG on K (converges: K is kept), then K - s I
+       with s = 0.1 of the mean diagonal (indefinite: CG fails); GMRES
+       with the AMG of the kept K does not converge on it in 200
+       iterations (nor with s = 0.01 or 0.002), so MUMPS takes over and
+       solves it: four set-ups (GAMG of K, GAMG of K - s I, the AMG of the
+       kept K, MUMPS). The residual is recomputed here */
+    {
+      ldpmp_linsolve_petsc_options_defaults(&po);
+      snprintf(po.pc, sizeof po.pc, "gamg-spd");
+      po.rtol = 1e-10;
+      double *ks = shifted(&r, SPD_SHIFT);
+      ldpmp_linsolve_stats st0 = {0}, st = {0};
+      int rc = ldpmp_linsolve_create_from(NULL, &cfg, &ls);
+      rc = rc ? rc : ldpmp_linsolve_factor(ls, r.kv);
+      rc = rc ? rc : ldpmp_linsolve_solve(ls, b, x);
+      if (ls) {
+        ldpmp_linsolve_get_stats(ls, &st0);
+      }
+      rc = rc ? rc : ldpmp_linsolve_factor(ls, ks);
+      rc = rc ? rc : ldpmp_linsolve_solve(ls, b, x);
+      if (ls) {
+        ldpmp_linsolve_get_stats(ls, &st);
+      }
+      ldpmp_linsolve_destroy(&ls);
+      double res = rel_residual(&r, ks, x, b, yr);
+      tap_ok(rc == 0 && res < 1e-9 && st.factorizations == 4 &&
+                 st.iterations - st0.iterations > 200,
+             "pc gamg-spd on K then K - s I: solved (|Kx-b|/|b| = %.1e; "
+             "%ld setups, %ld iterations after K's %ld) (%s)", res,
+             st.factorizations, st.iterations - st0.iterations,
+             st0.iterations, rc ? ldpmp_error_message() : "ok");
+      free(ks);
+    }
+    ldpmp_linsolve_petsc_options_defaults(&po);
     /* -K is negative definite: CG (auto) breaks down on it, GMRES takes
        over and solves it (x = -x_cholmod) */
     for (size_t p = 0; p < (size_t)r.cp[r.n]; p++) {

@@ -46,7 +46,7 @@ const char *ldpmp_linsolve_backend_name(ldpmp_linsolve_backend backend);
 /** Unknowns from which `auto` factorises a tangent that is not symmetric
  *  positive definite with UMFPACK instead of KLU (bench/bench_linsolve.c,
  *  docs/formulation.md "Linear solver on the softening branch"). */
-#define LDPMP_LINSOLVE_KLU_MAX 3000
+#define LDPMP_LINSOLVE_KLU_MAX 750
 
 /**
  * The SuiteSparse library `auto` uses for a matrix of @p n unknowns:
@@ -116,7 +116,11 @@ typedef struct {
                       cg, gmres, minres, bcgs, preonly */
   char pc[32];   /**< preconditioner: auto (default:
                       ldpmp_linsolve_petsc_auto_pc), gamg (smoothed
-                      aggregation with the six rigid-body modes), hypre
+                      aggregation with the six rigid-body modes),
+                      gamg-spd (GAMG-CG while the tangent is SPD, then
+                      GMRES preconditioned by the GAMG of the last
+                      tangent CG converged on, MUMPS LU if that fails;
+                      one process, ksp = auto), hypre
                       (BoomerAMG), mumps (LU, direct), jacobi, none */
   double rtol;   /**< relative residual reduction of each solve */
   double atol;   /**< absolute residual (N) */
@@ -162,6 +166,13 @@ typedef struct ldpmp_linsolve_ops {
    *  MPI rank that owns it in a distributed solver, NULL when the solver
    *  is not distributed */
   const int *(*block_owner)(const void *content);
+  /** optional (NULL: factor(values), pc_values ignored): an iterative
+   *  solver solves with the matrix @p values and builds its
+   *  preconditioner from @p pc_values (same pattern; e.g. a symmetric
+   *  positive definite secant stiffness for an AMG on an indefinite
+   *  tangent) */
+  int (*factor_pc)(void *content, const double *values,
+                   const double *pc_values);
 } ldpmp_linsolve_ops;
 
 /** A linear solver: adapter content bound by its operation table. */
@@ -187,6 +198,13 @@ int ldpmp_linsolve_create(ldpmp_linsolve_kind kind, size_t n,
                           const int *colptr, const int *rowind,
                           ldpmp_linsolve **out);
 int ldpmp_linsolve_factor(ldpmp_linsolve *s, const double *values);
+/** Factorise (direct) or set up (iterative) for the matrix @p values with
+ *  the preconditioner built from @p pc_values (same pattern): PETSc
+ *  solves A x = b by its Krylov method with the preconditioner of P; a
+ *  direct solver (or @p pc_values NULL) is ldpmp_linsolve_factor(values).
+ *  On several MPI ranks the PETSc backend refuses it (LDPMP_EINVAL). */
+int ldpmp_linsolve_factor_pc(ldpmp_linsolve *s, const double *values,
+                             const double *pc_values);
 int ldpmp_linsolve_solve(ldpmp_linsolve *s, const double *b, double *x);
 void ldpmp_linsolve_get_stats(const ldpmp_linsolve *s,
                               ldpmp_linsolve_stats *st);

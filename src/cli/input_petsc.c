@@ -15,14 +15,20 @@ const ldpmp_key ldpmp_schema_solver_petsc[] = {
             "definite, GMRES once CG breaks down on an indefinite (softening) "
             "tangent, GMRES with pc = mumps"},
     {.name = "pc", .type = LDPMP_KEY_ENUM,
-     .choices = "auto|gamg|hypre|mumps|jacobi|none", .def = "auto",
+     .choices = "auto|gamg|gamg-spd|hypre|mumps|jacobi|none", .def = "auto",
      .doc = "preconditioner; auto: the measured choice per problem class "
             "(docs/formulation.md, \"Benchmark of the PETSc backend\"): "
             "GAMG with CG while the tangent is symmetric positive "
             "definite (elastic), MUMPS LU with GMRES once CG or the "
             "preconditioner fails on it (softening; needs ksp = auto); "
             "gamg = PETSc's smoothed-aggregation AMG with the six "
-            "rigid-body modes of the particles as near-null space; hypre = "
+            "rigid-body modes of the particles as near-null space; "
+            "gamg-spd (with ksp = auto, one process) = GAMG with CG while "
+            "the tangent is SPD, then GMRES on the softening tangent "
+            "preconditioned by the GAMG of the last tangent CG converged "
+            "on (no factorisation), MUMPS LU once that fails in 200 "
+            "iterations (not the default: it did not converge on the "
+            "benchmark's softening tangents); hypre = "
             "BoomerAMG; mumps = MUMPS LU (direct); jacobi; none"},
     {.name = "rtol", .type = LDPMP_KEY_REAL, .def = "1e-8",
      .range = "(0, 0.1]",

@@ -187,7 +187,7 @@ const ldpmp_key ldpmp_schema_run_solver[] = {
     {.name = "linear", .type = LDPMP_KEY_ENUM,
      .choices = "auto|klu|cholmod|umfpack", .def = "auto",
      .doc = "sparse direct solver; auto: CHOLMOD while the tangent is "
-            "symmetric positive definite, else KLU (< 3000 unknowns) or "
+            "symmetric positive definite, else KLU (< 750 unknowns) or "
             "UMFPACK (measured: docs/formulation.md, \"Linear solver on the "
             "softening branch\")"},
     {.name = "newton", .type = LDPMP_KEY_ENUM,

@@ -140,6 +140,14 @@ int ldpmp_linsolve_factor(ldpmp_linsolve *s, const double *values) {
   return s->ops->factor(s->content, values);
 }
 
+int ldpmp_linsolve_factor_pc(ldpmp_linsolve *s, const double *values,
+                             const double *pc_values) {
+  if (!pc_values || !s->ops->factor_pc) {
+    return s->ops->factor(s->content, values);
+  }
+  return s->ops->factor_pc(s->content, values, pc_values);
+}
+
 int ldpmp_linsolve_solve(ldpmp_linsolve *s, const double *b, double *x) {
   return s->ops->solve(s->content, b, x);
 }

@@ -183,15 +183,32 @@ static int build_near_null(petsc_solver *s, const ldpmp_linsolve_config *cfg) {
   return LDPMP_SUCCESS;
 }
 
-/* pc = auto: the measured choice for the tangent's class
-   (ldpmp_linsolve_petsc_auto_pc, linsolve_policy.c) */
+/* pc = auto and gamg-spd: the preconditioner follows the tangent's class
+   (auto: ldpmp_linsolve_petsc_auto_pc, linsolve_policy.c) */
+static int adaptive_pc(const petsc_solver *s) {
+  return strcmp(s->opt.pc, "auto") == 0 || strcmp(s->opt.pc, "gamg-spd") == 0;
+}
+
+/* the measured choice for the tangent's class */
 static const char *pc_name(const petsc_solver *s) {
-  return strcmp(s->opt.pc, "auto") == 0
-             ? ldpmp_linsolve_petsc_auto_pc(s->n, s->spd)
-             : s->opt.pc;
+  if (s->split) {
+    return "AMG of an SPD matrix";
+  }
+  return adaptive_pc(s) ? ldpmp_linsolve_petsc_auto_pc(s->n, s->spd)
+                        : s->opt.pc;
+}
+
+/* pc = gamg-spd (with ksp = auto, one process): the last tangent CG
+   converged on is kept in P for the preconditioner of a softening one */
+static int keeps_spd(const petsc_solver *s) {
+  return strcmp(s->opt.pc, "gamg-spd") == 0 &&
+         strcmp(s->opt.ksp, "auto") == 0 && !s->dist;
 }
 
 static const char *ksp_name(const petsc_solver *s) {
+  if (strcmp(s->opt.ksp, "auto") == 0 && s->split) {
+    return KSPGMRES;
+  }
   if (strcmp(s->opt.ksp, "auto") == 0) {
     /* with the direct MUMPS factor GMRES checks its residual (1 iteration)
        whatever the symmetry */
@@ -372,9 +389,27 @@ static int ps_create(const ldpmp_linsolve_config *cfg, void **out) {
    preconditioner, failed on it): GMRES from now on, and with pc = auto the
    preconditioner for a non-SPD tangent, set up on the current matrix */
 static int switch_to_general(petsc_solver *s, const char *why) {
-  int auto_pc = strcmp(s->opt.pc, "auto") == 0;
+  int auto_pc = adaptive_pc(s);
   const char *was = pc_name(s);
   s->spd = 0;
+  int cap = LDPMP_PETSC_SPLIT_MAX_ITERATIONS;
+  if (keeps_spd(s) && s->kept && s->stage == 0) {
+    /* GMRES on the tangent with the AMG of the last tangent CG converged
+       on (kept in P): no factorisation */
+    ldpmp_log_info("linear solver (petsc): CG with %s failed (%s), the "
+                   "tangent is not SPD; using GMRES preconditioned by the "
+                   "AMG of the last SPD tangent (MUMPS LU if it fails)",
+                   was, why);
+    s->stage = 1;
+    s->switched_logged = 1;
+    int keep = s->opt.max_iterations;
+    s->opt.max_iterations = cap < keep ? cap : keep;
+    int rc = petsc_split_setup(s);
+    s->opt.max_iterations = keep;
+    return rc;
+  }
+  s->stage = 2;
+  s->split = 0;
   if (!s->switched_logged) {
     ldpmp_log_info("linear solver (petsc): CG with %s failed (%s), the "
                    "tangent is not SPD; using GMRES%s%s from now on",
@@ -399,9 +434,51 @@ static int switch_to_general(petsc_solver *s, const char *why) {
   return LDPMP_SUCCESS;
 }
 
+int petsc_fill_local(petsc_solver *s, Mat M, const double *values) {
+  double dm = 0.0;
+  for (size_t j = 0; j < s->n; j++) {
+    dm += s->diag_p[j] >= 0 ? fabs(values[s->diag_p[j]]) / (double)s->n : 0;
+  }
+  if (!(dm > 0.0)) {
+    dm = 1.0;
+  }
+  PetscScalar *a;
+  PCHK(MatSeqAIJGetArray(M, &a));
+  for (size_t p = 0; p < s->nnz; p++) {
+    a[s->map[p]] = values[p];
+  }
+  for (size_t f = 0; f < s->fixed_count; f++) {
+    a[s->fixed_pos[f]] = dm;
+  }
+  PCHK(MatSeqAIJRestoreArray(M, &a));
+  return LDPMP_SUCCESS;
+}
+
+/* pc = gamg-spd, GMRES with the AMG of the kept SPD tangent failed: MUMPS LU
+   on the tangent from now on */
+static int switch_to_direct(petsc_solver *s, const char *why) {
+  ldpmp_log_info("linear solver (petsc): GMRES with the AMG of the last SPD "
+                 "tangent failed (%s); using MUMPS LU from now on", why);
+  s->stage = 2;
+  s->split = 0;
+  int rc = configure_ksp(s);
+  if (rc) {
+    return rc;
+  }
+  PCHK(KSPSetOperators(s->ksp, s->A, s->A));
+  double t = wall();
+  PetscErrorCode e = KSPSetUp(s->ksp);
+  s->st.factor_seconds += wall() - t;
+  s->st.factorizations++;
+  if (e) {
+    return LDPMP_ERROR(LDPMP_ESINGULAR, "PETSc preconditioner setup (mumps) "
+                       "failed (error %d): singular tangent", (int)e);
+  }
+  return LDPMP_SUCCESS;
+}
+
 static int factor_local(void *content, const double *values) {
   petsc_solver *s = content;
-  double dm = 0.0;
   long bad = -1;
   for (size_t p = 0; p < s->nnz && bad < 0; p++) {
     bad = isfinite(values[p]) ? -1 : (long)p;
@@ -424,21 +501,27 @@ static int factor_local(void *content, const double *values) {
     }
     goto setup;
   }
-  for (size_t j = 0; j < s->n; j++) {
-    dm += s->diag_p[j] >= 0 ? fabs(values[s->diag_p[j]]) / (double)s->n : 0;
+  if (s->a_proven && s->stage == 0 && keeps_spd(s)) {
+    /* the tangent CG converged on, kept for the preconditioner of a
+       softening tangent (GMRES with its AMG) before A is overwritten */
+    if (!s->P) {
+      PCHK(MatDuplicate(s->A, MAT_COPY_VALUES, &s->P));
+      PCHK(MatSetNearNullSpace(s->P, s->nsp));
+    } else {
+      PCHK(MatCopy(s->A, s->P, SAME_NONZERO_PATTERN));
+    }
+    s->kept = 1;
   }
-  if (!(dm > 0.0)) {
-    dm = 1.0;
+  s->a_proven = 0;
+  int rcf = petsc_fill_local(s, s->A, values);
+  if (rcf) {
+    return rcf;
   }
-  PetscScalar *a;
-  PCHK(MatSeqAIJGetArray(s->A, &a));
-  for (size_t p = 0; p < s->nnz; p++) {
-    a[s->map[p]] = values[p];
+  if (s->split) {
+    /* the AMG of P is kept: A alone changes */
+    PCHK(KSPSetOperators(s->ksp, s->A, s->A));
+    return LDPMP_SUCCESS;
   }
-  for (size_t f = 0; f < s->fixed_count; f++) {
-    a[s->fixed_pos[f]] = dm;
-  }
-  PCHK(MatSeqAIJRestoreArray(s->A, &a));
 setup:;
   double t = wall();
   PCHK(KSPSetOperators(s->ksp, s->A, s->A));
@@ -451,7 +534,7 @@ setup:;
     PCHK(KSPGetPC(s->ksp, &pc));
     PCHK(PCGetFailedReason(pc, &why));
   }
-  if ((e || why != PC_NOERROR) && s->spd && strcmp(s->opt.pc, "auto") == 0 &&
+  if ((e || why != PC_NOERROR) && s->spd && adaptive_pc(s) &&
       strcmp(s->opt.ksp, "auto") == 0) {
     return switch_to_general(s, "its setup failed");
   }
@@ -504,18 +587,25 @@ static int solve_local(void *content, const double *b, double *x) {
     int indefinite = why == KSP_DIVERGED_INDEFINITE_PC ||
                      why == KSP_DIVERGED_INDEFINITE_MAT ||
                      why == KSP_DIVERGED_BREAKDOWN ||
-                     strcmp(s->opt.pc, "auto") == 0;
+                     adaptive_pc(s);
+    int rc = LDPMP_SUCCESS, retry = 0;
     if (why < 0 && indefinite && attempt == 0 && s->spd &&
         strcmp(s->opt.ksp, "auto") == 0) {
-      int rc = switch_to_general(s, KSPConvergedReasons[why]);
-      if (rc) {
-        s->st.solve_seconds += wall() - t;
-        return rc;
-      }
-      continue;
+      rc = switch_to_general(s, KSPConvergedReasons[why]);
+      retry = 1;
+    } else if (why < 0 && attempt < 2 && s->stage == 1 && keeps_spd(s)) {
+      rc = switch_to_direct(s, KSPConvergedReasons[why]);
+      retry = 1;
     }
-    break;
+    if (rc) {
+      s->st.solve_seconds += wall() - t;
+      return rc;
+    }
+    if (!retry) {
+      break;
+    }
   }
+  s->a_proven = why > 0 && s->stage == 0 && s->spd;
   s->st.solves++;
   s->st.solve_seconds += wall() - t;
   if (why < 0) {
@@ -594,6 +684,8 @@ static void ps_destroy(void *content) {
   free(s->colvals);
   free(s->fixed_rows);
   free(s->row_fixed);
+  PCDestroy(&s->pcs);
+  MatDestroy(&s->P);
   MatNullSpaceDestroy(&s->nsp);
   VecDestroy(&s->b);
   VecDestroy(&s->x);
@@ -619,6 +711,7 @@ static const ldpmp_linsolve_ops petsc_ops = {
     .set_active = NULL,
     .destroy = ps_destroy,
     .block_owner = ps_block_owner,
+    .factor_pc = petsc_split_factor,
 };
 
 const ldpmp_linsolve_ops *ldpmp_linsolve_petsc_ops(void) { return &petsc_ops; }

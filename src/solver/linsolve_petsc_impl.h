@@ -46,7 +46,22 @@ typedef struct {
      values the preconditioner was last set up from */
   unsigned long long tangent_digest;
   int have_digest;
+  /* split preconditioning (one process, linsolve_petsc_split.c): the
+     Krylov method on A, preconditioned by an AMG (pcs) built on a second,
+     symmetric positive definite matrix P of the same pattern */
+  Mat P;
+  PC pcs;
+  int split;     /* 1: the KSP's PC applies pcs */
+  int stage;     /* pc = gamg-spd: 0 SPD (AMG-CG on A), 1 GMRES on A with the
+                    AMG of the last tangent CG converged on (in P),
+                    2 MUMPS LU */
+  int a_proven;  /* pc = gamg-spd: CG converged on the values now in A */
+  int kept;      /* pc = gamg-spd: P holds such a tangent */
 } petsc_solver;
+
+/* pc = gamg-spd: GMRES iterations with the AMG of the kept SPD tangent
+   before MUMPS LU takes over */
+#define LDPMP_PETSC_SPLIT_MAX_ITERATIONS 200
 
 /* PETSc error codes become ldpmp errors naming the call */
 #define PCHK(call)                                                           \
@@ -77,5 +92,15 @@ int petsc_dist_assemble(petsc_solver *s, const double *values);
    accuracy); a failed set-up forgets the digest */
 int petsc_reuse_defaults(void);
 int petsc_same_tangent(petsc_solver *s, const double *values);
+/* linsolve_petsc.c: the reduced tangent's values into M (one process; A
+   or P), decoupled rows on the mean diagonal */
+int petsc_fill_local(petsc_solver *s, Mat M, const double *values);
+/* linsolve_petsc_split.c: pcs (opt.pc's AMG, gamg for auto) set up on P
+   and the KSP made GMRES (ksp = auto) on A with pcs as its preconditioner
+   (a PCSHELL), right-preconditioned on the true residual */
+int petsc_split_setup(petsc_solver *s);
+/* the factor_pc operation: A <- values, P <- pc_values, split set up */
+int petsc_split_factor(void *content, const double *values,
+                       const double *pc_values);
 
 #endif

@@ -18,13 +18,14 @@ if LDPMP_PETSC
 # the PETSc adapter, alone compiled with PETSc's and MPI's flags
 noinst_LTLIBRARIES += libldpmp_petsc.la
 libldpmp_petsc_la_SOURCES = src/solver/linsolve_petsc.c \
-	src/solver/linsolve_petsc_dist.c src/solver/linsolve_petsc_impl.h \
-	src/solver/ts_structure_petsc.c
+	src/solver/linsolve_petsc_dist.c src/solver/linsolve_petsc_split.c \
+	src/solver/linsolve_petsc_impl.h src/solver/ts_structure_petsc.c
 libldpmp_petsc_la_CPPFLAGS = $(LDPMP_SRC_CPPFLAGS) $(PETSC_CFLAGS)
 libldpmp_petsc_la_CFLAGS = $(AM_CFLAGS) $(LDPMP_VISIBILITY_CFLAGS)
 libldpmp_la_LIBADD += libldpmp_petsc.la
 endif
 EXTRA_DIST += src/solver/linsolve_petsc.c src/solver/linsolve_petsc_dist.c \
+	src/solver/linsolve_petsc_split.c \
 	src/solver/linsolve_petsc_impl.h src/solver/ts_structure_petsc.c
 check_PROGRAMS += tests/test_solver
 tests_test_solver_SOURCES = tests/test_solver.c tests/mesh_util.h
