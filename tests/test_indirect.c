@@ -48,7 +48,7 @@ static int on_row(void *user, ldpmp_driver *d, const ldpmp_driver_row *row) {
     o->fraction_ok = 0;
   }
   o->fraction_last = f;
-  if (row->extra_count != 4 || strcmp(row->extra_name[0], "load_factor") ||
+  if (row->extra_count != 6 || strcmp(row->extra_name[0], "load_factor") ||
       strcmp(row->extra_name[1], "measure") ||
       strcmp(row->extra_name[3], "control")) {
     o->columns_ok = 0;

@@ -74,8 +74,8 @@ cfg ind "$w/out_a" "$SEG" "$IND" > "$w/a.cfg"
 "$LDPMP" -q run "$w/a.cfg" 2>"$w/err"; rc=$?
 ok $rc "indirect run exits 0 ($(head -c 200 "$w/err"))"
 csv="$w/out_a/ind/run.csv"
-head -1 "$csv" | grep -q "load_factor,measure,increment,control$"
-ok $? "run.csv carries load_factor, measure, increment, control"
+head -1 "$csv" | grep -q "load_factor,measure,increment,control,step_dissipation,arc_tau$"
+ok $? "run.csv carries load_factor, measure, increment, control, step_dissipation, arc_tau"
 awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
   { m = $(c["measure"]); lam = $(c["load_factor"]); u = $(c["top_uz_disp_m"]); e = $(c["energy_error"]);
     if (e < 0) e = -e; if (e > emax) emax = e;

@@ -160,6 +160,27 @@ typedef struct {
    *  [1/growth^2, growth], so that steps shorten before the crack runs
    *  (docs/formulation.md, "Indirect displacement control"). */
   double dissipation_increment;
+  /** Dissipation-based arc-length control (ldpmp_solver_solve_dissipation)
+   *  after the measure: arc_dissipation > 0 (J) is the energy released in
+   *  the first such step (<= 0: off, the default). It takes over from the
+   *  measure at the start of a step once the dissipated energy exceeds
+   *  arc_switch_dissipation (J, default 0), or within a step whose measure
+   *  increment finds no equilibrium after its cuts; it hands the step
+   *  back to the measure when it cannot release its energy (the path
+   *  would unload elastically everywhere, or no convergence down to
+   *  arc_min_dissipation), and takes over again once a measure step
+   *  dissipates at least arc_min_dissipation. The released energy per
+   *  step grows by @c growth after easy steps and shrinks after hard
+   *  ones, within [arc_min_dissipation, arc_max_dissipation] (<= 0:
+   *  arc_dissipation / 2^max_cuts and arc_dissipation). An arc step lasts
+   *  the last step's measure increment over @c rate (bounded by
+   *  [min_increment, max_increment]); near the target the measure lands
+   *  the run on it. docs/formulation.md, "Dissipation-based arc-length
+   *  control". */
+  double arc_dissipation;
+  double arc_min_dissipation;
+  double arc_max_dissipation;
+  double arc_switch_dissipation;
 } ldpmp_scheme_indirect_options;
 
 void ldpmp_scheme_indirect_options_defaults(ldpmp_scheme_indirect_options *o);
@@ -169,9 +190,13 @@ void ldpmp_scheme_indirect_options_defaults(ldpmp_scheme_indirect_options *o);
  * factor lambda scales the loading's reference pattern (its channel values
  * at the end of the first segment) and each step advances the measure by
  * the current increment (ldpmp_solver_solve_indirect), cut by @c growth
- * on failure and grown by it after easy steps. Extra columns:
- * load_factor, measure, increment, control (0 load, 1 measure). The
- * scheme's state (lambda, measure, increment, phase) is checkpointed.
+ * on failure and grown by it after easy steps; optionally the
+ * dissipation-based arc-length control takes over (arc_dissipation).
+ * Extra columns: load_factor, measure, increment (of the measure in the
+ * step), control (0 load, 1 measure, 2 dissipation), step_dissipation (J,
+ * the facets' dissipated energy in the step), arc_tau (J, the release
+ * prescribed in an arc step, else 0). The scheme's state (lambda,
+ * measure, increments, phase) is checkpointed.
  * @p solver must outlive the scheme.
  */
 int ldpmp_scheme_indirect_create(ldpmp_solver *solver,

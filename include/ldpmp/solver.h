@@ -191,6 +191,24 @@ int ldpmp_solver_solve_indirect(ldpmp_solver *s, double t0, double t1,
                                 const double *c, double m_target,
                                 double *lambda, ldpmp_solver_stats *st);
 
+/**
+ * Dissipation-based arc-length step (src/solver/control_dissipation.c;
+ * Gutierrez 2004, Verhoosel et al. 2009): the bordered Newton of
+ * ldpmp_solver_solve_indirect with the constraint that the step releases
+ * @p tau (J, > 0) in the secant form
+ * 1/2 (R0 lambda - R lambda0) + 1/2 (lambda0 Fref . v - lambda Fref . v0),
+ * R = P . g the reaction on the displacement pattern P, Fref the force
+ * pattern, index 0 the committed state (docs/formulation.md,
+ * "Dissipation-based arc-length control"). The constraint is met to
+ * 1e-6 tau. A path that releases nothing (elastic unloading everywhere,
+ * or lambda0 = 0) is LDPMP_ESINGULAR; otherwise errors as
+ * ldpmp_solver_solve. @p lambda: committed on entry, converged on
+ * success (commit with ldpmp_solver_accept).
+ */
+int ldpmp_solver_solve_dissipation(ldpmp_solver *s, double t0, double t1,
+                                   double tau, double *lambda,
+                                   ldpmp_solver_stats *st);
+
 /* ------------------------------------------------- deprecated names
  * The names before the one-prefix-per-header rule, kept for one release
  * so that code written against them still compiles; they will be removed

@@ -13,6 +13,7 @@
 #include "cli/input_regions.h"
 #include "cli/input_petsc.h"
 #include "cli/input_run.h"
+#include "cli/input_indirect.h"
 #include "cli/input_mesostructure.h"
 
 #define FACES "x-|x+|y-|y+|z-|z+|rod|wall"
@@ -154,6 +155,10 @@ static const ldpmp_key indirect_keys[] = {
     {.name = "lambda_increment", .type = LDPMP_KEY_REAL, .def = "0.05",
      .range = "(0, inf)",
      .doc = "load-factor step under load control before the switch"},
+    {.name = "arc", .type = LDPMP_KEY_GROUP, .children = ldpmp_schema_indirect_arc,
+     .doc = "dissipation-based arc-length control taking over from the "
+            "measure once energy is dissipated (follows a path that turns "
+            "back in the measure itself)"},
     {.name = NULL}};
 
 const ldpmp_key ldpmp_schema_loading[] = {
@@ -369,77 +374,9 @@ int ldpmp_cli_read_run(const ldpmp_input *in, ldpmp_run_config *cfg) {
     }
   }
   if (ldpmp_input_has(in, "loading.indirect")) {
-    ldpmp_scheme_indirect_options *io = &cfg->indirect_opt;
-    ldpmp_scheme_indirect_options_defaults(io);
-    cfg->indirect = 1;
-    static const char *const need[4] = {
-        "loading.indirect.measure", "loading.indirect.measure.b",
-        "loading.indirect.target", "loading.indirect.increment"};
-    for (int k = 0; k < 4; k++) {
-      if (!ldpmp_input_has(in, need[k])) {
-        return ldpmp_input_error(in, "loading.indirect",
-                                 "missing required key %s", need[k]);
-      }
-    }
-    io->target = ldpmp_input_real(in, "loading.indirect.target");
-    if (!(io->target != 0.0)) {
-      return ldpmp_input_error(in, "loading.indirect.target",
-                               "expected a nonzero measure");
-    }
-    io->increment = ldpmp_input_real(in, "loading.indirect.increment");
-    if (!(io->increment > 0.0)) {
-      return ldpmp_input_error(in, "loading.indirect.increment",
-                               "expected a positive increment");
-    }
-    io->min_increment = ldpmp_input_real(in, "loading.indirect.min_increment");
-    io->max_increment = ldpmp_input_real(in, "loading.indirect.max_increment");
-    if (io->min_increment > io->increment) {
-      return ldpmp_input_error(in, "loading.indirect.min_increment",
-                               "expected at most increment (%g m)",
-                               io->increment);
-    }
-    if (io->max_increment > 0.0 && io->max_increment < io->increment) {
-      return ldpmp_input_error(in, "loading.indirect.max_increment",
-                               "expected 0 or at least increment (%g m)",
-                               io->increment);
-    }
-    if (io->increment > fabs(io->target)) {
-      return ldpmp_input_error(in, "loading.indirect.increment",
-                               "expected at most |target| (%g m)",
-                               fabs(io->target));
-    }
-    io->growth = ldpmp_input_real(in, "loading.indirect.growth");
-    io->easy_iterations =
-        (int)ldpmp_input_int(in, "loading.indirect.easy_iterations");
-    io->hard_iterations =
-        (int)ldpmp_input_int(in, "loading.indirect.hard_iterations");
-    io->dissipation_increment =
-        ldpmp_input_real(in, "loading.indirect.dissipation_increment");
-    io->max_steps = ldpmp_input_int(in, "loading.indirect.max_steps");
-    io->switch_dissipation =
-        ldpmp_input_real(in, "loading.indirect.switch_dissipation");
-    io->lambda_increment =
-        ldpmp_input_real(in, "loading.indirect.lambda_increment");
-    io->rate = fabs(io->target) / ld->segment[0].duration;
-    int any = 0;
-    for (size_t c = 0; c < ld->channel_count; c++) {
-      any |= ld->channel_value[c][0] != 0.0;
-    }
-    if (!any) {
-      return ldpmp_input_error(in, "loading.channels",
-                               "with loading.indirect at least one channel "
-                               "needs a nonzero value (the pattern)");
-    }
-    const char *sets[2] = {"loading.indirect.measure.a",
-                           "loading.indirect.measure.b"};
-    for (int k = 0; k < 2; k++) {
-      char f[128], q[128];
-      snprintf(f, sizeof f, "%s.face", sets[k]);
-      snprintf(q, sizeof q, "%s.nearest", sets[k]);
-      if (ldpmp_input_has(in, sets[k]) && !ldpmp_input_has(in, f) &&
-          !ldpmp_input_has(in, q)) {
-        return ldpmp_input_error(in, sets[k], "expected 'face' or 'nearest'");
-      }
+    int rc = ldpmp_cli_read_indirect(in, cfg);
+    if (rc) {
+      return rc;
     }
   }
   ldpmp_solver_options *so = &cfg->solver;

@@ -4,6 +4,7 @@
 ldpmp_SOURCES += src/cli/main.c src/cli/commands.h src/cli/plot.c \
 	src/cli/plot.h src/cli/cmd_mesh.c src/cli/input_geometry.c \
 	src/cli/input_geometry.h src/cli/cmd_run.c src/cli/input_run.c \
+	src/cli/input_indirect.c src/cli/input_indirect.h \
 	src/cli/input_run.h src/cli/run_output.c src/cli/run_output.h \
 	src/cli/run_scheme.c src/cli/run_scheme.h \
 	src/cli/input_environment.c src/cli/input_environment.h \

@@ -13,6 +13,11 @@ check_PROGRAMS += tests/test_indirect
 tests_test_indirect_SOURCES = tests/test_indirect.c tests/bar_util.h
 tests_test_indirect_LDADD = libldpmp.la $(LDPMP_DEPS_LIBS)
 TESTS += tests/test_indirect
+check_PROGRAMS += tests/test_arc
+tests_test_arc_SOURCES = tests/test_arc.c tests/bar_util.h
+tests_test_arc_LDADD = libldpmp.la $(LDPMP_DEPS_LIBS)
+tests_test_arc_LDFLAGS = $(AM_LDFLAGS) -static
+TESTS += tests/test_arc
 TESTS += tests/test_checkpoint.sh
 EXTRA_DIST += tests/test_checkpoint.sh
 ## make bench: Newton iterations and wall time per step past the peak

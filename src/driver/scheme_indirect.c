@@ -9,8 +9,11 @@
  *        increment is cut after a step that needed cuts and grown after an
  *        easy one. Optionally the run starts under load control on the
  *        same pattern and switches to the measure once the dissipated
- *        energy exceeds a threshold. docs/formulation.md, "Indirect
- *        displacement control".
+ *        energy exceeds a threshold, and the dissipation-based arc-length
+ *        control (ldpmp_solver_solve_dissipation) may take over from the
+ *        measure once energy is dissipated. docs/formulation.md, "Indirect
+ *        displacement control" and "Dissipation-based arc-length
+ *        control".
  */
 #include <math.h>
 #include <stdio.h>
@@ -28,7 +31,13 @@ typedef struct {
   double seconds_per_metre;
   /* committed state (checkpointed) */
   double lambda, measure, h, h_lambda;
-  int phase;       /* 0: load control, 1: measure */
+  int phase;       /* 0: load control, 1: measure, 2: dissipation */
+  double tau;      /* next arc step's release (J) */
+  int hold;        /* 1: the arc handed back; the measure until a step
+                      dissipates arc_min_dissipation */
+  double dm_last;  /* |measure increment| of the last step (m) */
+  double progress; /* largest measure / target so far */
+  double step_dissipation, step_tau; /* of the last step (J) */
   /* step in progress */
   double dx;       /* this step's increment of lambda (phase 0) or m */
   int step_phase;
@@ -44,6 +53,17 @@ void ldpmp_scheme_indirect_options_defaults(ldpmp_scheme_indirect_options *o) {
   o->switch_dissipation = -1.0;
   o->hard_iterations = 8;
   o->dissipation_increment = 0.0;
+  o->arc_dissipation = 0.0;
+  o->arc_min_dissipation = 0.0;
+  o->arc_max_dissipation = 0.0;
+  o->arc_switch_dissipation = 0.0;
+}
+
+static double dissipated_now(const indirect *x) {
+  double internal, dissipated;
+  ldpmp_lattice_energies(ldpmp_solver_lattice(x->solver), &internal,
+                         &dissipated);
+  return dissipated;
 }
 
 static double measure_of(const indirect *x, const double *v) {
@@ -60,7 +80,7 @@ static int ind_finished(void *content, long step, double t) {
   if (x->o.max_steps > 0 && step >= x->o.max_steps) {
     return 1;
   }
-  return x->phase == 1 &&
+  return x->phase >= 1 &&
          x->dir * (x->o.target - x->measure) <= 1e-12 * fabs(x->o.target);
 }
 
@@ -80,8 +100,29 @@ static int ind_begin_step(void *content, long step, double t,
                      dissipated, x->o.switch_dissipation, step, x->lambda);
     }
   }
+  if (x->phase == 1 && x->o.arc_dissipation > 0.0 && !x->hold &&
+      dissipated > x->o.arc_switch_dissipation) {
+    x->phase = 2;
+    ldpmp_log_info("indirect control: dissipation %.3e J exceeds %.3e J at "
+                   "step %ld (measure %.6g m): the dissipation control takes "
+                   "over (%.3e J per step)",
+                   dissipated, x->o.arc_switch_dissipation, step, x->measure,
+                   x->tau);
+  }
   x->step_phase = x->phase;
-  if (x->phase == 0) {
+  if (x->phase == 2) {
+    double rest = x->dir * (x->o.target - x->measure);
+    double dm = fmin(x->o.max_increment,
+                     fmax(x->o.min_increment, x->dm_last));
+    if (rest <= dm) {
+      x->step_phase = 1; /* the measure lands the run on its target */
+    } else {
+      x->dx = x->tau;
+      *t_end = t + dm * x->seconds_per_metre;
+      return LDPMP_SUCCESS;
+    }
+  }
+  if (x->step_phase == 0) {
     x->dx = x->h_lambda;
     *t_end = t + x->h_lambda / x->o.lambda_increment * x->o.increment *
                      x->seconds_per_metre;
@@ -99,6 +140,26 @@ static int ind_begin_step(void *content, long step, double t,
 
 static int ind_substeps(indirect *x, ldpmp_solver *solver, double t,
                         double t_end, ldpmp_solver_stats *st, int *ncuts);
+static int ind_arc(indirect *x, ldpmp_solver *solver, double t,
+                   double t_end, ldpmp_solver_stats *st, int *ncuts);
+
+static int recoverable(int rc) {
+  return rc == LDPMP_ECONVERGE || rc == LDPMP_ENUMERIC ||
+         rc == LDPMP_ESINGULAR;
+}
+
+/* the measure takes the step over from the committed state */
+static int measure_takes_over(indirect *x, ldpmp_solver *solver,
+                              double t_end, ldpmp_solver_stats *st,
+                              int *cuts) {
+  x->phase = x->step_phase = 1;
+  double rest = x->o.target - x->measure;
+  x->dx = x->dir * x->h;
+  if (fabs(x->dx) >= fabs(rest)) {
+    x->dx = rest;
+  }
+  return ind_substeps(x, solver, ldpmp_solver_time(solver), t_end, st, cuts);
+}
 
 static int ind_advance(void *content, ldpmp_solver *solver, double t,
                        double t_end, ldpmp_scheme_step_info *info) {
@@ -106,22 +167,59 @@ static int ind_advance(void *content, ldpmp_solver *solver, double t,
   ldpmp_solver_stats acc;
   memset(&acc, 0, sizeof acc);
   int cuts = 0;
-  int rc = ind_substeps(x, solver, t, t_end, &acc, &cuts);
-  if (rc && x->step_phase == 0 &&
-      (rc == LDPMP_ECONVERGE || rc == LDPMP_ENUMERIC ||
-       rc == LDPMP_ESINGULAR)) {
+  const double m_start = x->measure;
+  x->step_tau = 0.0;
+  int rc = x->step_phase == 2 ? ind_arc(x, solver, t, t_end, &acc, &cuts)
+                              : ind_substeps(x, solver, t, t_end, &acc,
+                                             &cuts);
+  if (rc && x->step_phase == 0 && recoverable(rc)) {
     /* load control finds no equilibrium (a limit point): the measure takes
        over from the committed state, for the rest of this step too */
     ldpmp_log_info("indirect control: load control failed at load factor "
                    "%.6g (%s): the measure takes over",
                    x->lambda, ldpmp_error_message());
-    x->phase = x->step_phase = 1;
-    x->dx = x->dir * x->h;
-    rc = ind_substeps(x, solver, ldpmp_solver_time(solver), t_end, &acc,
+    rc = measure_takes_over(x, solver, t_end, &acc, &cuts);
+  }
+  if (rc && x->step_phase == 2 && recoverable(rc)) {
+    /* the arc cannot release its energy: the measure takes this step */
+    ldpmp_log_info("indirect control: dissipation control failed at "
+                   "measure %.6g m (%s): the measure takes over",
+                   x->measure, ldpmp_error_message());
+    x->hold = 1;
+    rc = measure_takes_over(x, solver, t_end, &acc, &cuts);
+  }
+  if (rc && x->step_phase == 1 && x->o.arc_dissipation > 0.0 &&
+      recoverable(rc) && dissipated_now(x) > 0.0) {
+    /* no equilibrium at the next measure (the path turns back in it):
+       the dissipation control takes the step over */
+    char msg[1024];
+    snprintf(msg, sizeof msg, "%s", ldpmp_error_message());
+    ldpmp_log_info("indirect control: the measure failed at %.6g m (%s): "
+                   "the dissipation control takes over",
+                   x->measure, msg);
+    x->phase = x->step_phase = 2;
+    x->hold = 0;
+    x->dx = x->tau;
+    int rc2 = ind_arc(x, solver, ldpmp_solver_time(solver), t_end, &acc,
                       &cuts);
+    if (rc2) {
+      return LDPMP_ERROR(rc2, "indirect control: neither the measure (%s) "
+                              "nor the dissipation control (%s) finds the "
+                              "next state", msg, ldpmp_error_message());
+    }
+    rc = 0;
   }
   if (rc) {
     return rc;
+  }
+  x->step_dissipation = dissipated_now(x) - x->dissipated0;
+  x->dm_last = fabs(x->measure - m_start);
+  if (x->o.target != 0.0) {
+    x->progress = fmax(x->progress, x->measure / x->o.target);
+  }
+  if (x->hold && x->step_phase == 1 &&
+      x->step_dissipation >= x->o.arc_min_dissipation) {
+    x->hold = 0; /* energy is released again: the arc may take over */
   }
   const int load = x->step_phase == 0;
   info->iterations = acc.iterations;
@@ -129,6 +227,20 @@ static int ind_advance(void *content, ldpmp_solver *solver, double t,
   info->residual = acc.residual;
   info->lattice = acc.lattice;
   info->cuts = cuts;
+  if (x->step_phase == 2) {
+    /* the next release: grown after an easy step, cut after a hard one */
+    double f = 1.0;
+    if (cuts > 0 || (x->o.hard_iterations > 0 &&
+                     acc.iterations > x->o.hard_iterations)) {
+      f = 1.0 / x->o.growth;
+    } else if (acc.iterations <= x->o.easy_iterations) {
+      f = x->o.growth;
+    }
+    x->last_increment = x->measure - m_start;
+    x->tau = fmin(x->o.arc_max_dissipation,
+                  fmax(x->o.arc_min_dissipation, x->step_tau * f));
+    return LDPMP_SUCCESS;
+  }
   /* the next increment */
   double *h = load ? &x->h_lambda : &x->h;
   double hmin = load ? 0.0 : x->o.min_increment;
@@ -154,6 +266,34 @@ static int ind_advance(void *content, ldpmp_solver *solver, double t,
   }
   *h = fmin(hmax, fmax(hmin, *h * f));
   return LDPMP_SUCCESS;
+}
+
+/* one arc step from the committed state at t: the release tau, halved
+   after a failure down to arc_min_dissipation; an elastic path
+   (LDPMP_ESINGULAR) is not retried */
+static int ind_arc(indirect *x, ldpmp_solver *solver, double t,
+                   double t_end, ldpmp_solver_stats *st, int *ncuts) {
+  double tau = x->tau;
+  for (int cuts = 0;; cuts++) {
+    double lam = x->lambda;
+    int rc = ldpmp_solver_solve_dissipation(solver, t, t_end, tau, &lam, st);
+    if (rc == LDPMP_SUCCESS) {
+      ldpmp_solver_accept(solver, t_end);
+      x->lambda = lam;
+      x->measure = measure_of(x, ldpmp_solver_ext_values(solver));
+      x->step_tau = tau;
+      *ncuts += cuts;
+      return LDPMP_SUCCESS;
+    }
+    if (rc == LDPMP_ESINGULAR || !recoverable(rc) || cuts >= x->o.max_cuts ||
+        0.5 * tau < x->o.arc_min_dissipation * 0.999) {
+      *ncuts += cuts;
+      return rc;
+    }
+    ldpmp_log_debug("indirect control: halving the release at measure "
+                    "%.6g m (%s)", x->measure, ldpmp_error_message());
+    tau *= 0.5;
+  }
 }
 
 /* the substeps of one step from the committed state at t */
@@ -216,15 +356,17 @@ static int ind_substeps(indirect *x, ldpmp_solver *solver, double t,
   return LDPMP_SUCCESS;
 }
 
+#define IND_COLUMNS 6
 static size_t ind_ncol(void *content) {
   (void)content;
-  return 4;
+  return IND_COLUMNS;
 }
 static const char *ind_name(void *content, size_t i) {
   (void)content;
-  static const char *const names[4] = {"load_factor", "measure", "increment",
-                                       "control"};
-  return i < 4 ? names[i] : "";
+  static const char *const names[IND_COLUMNS] = {
+      "load_factor", "measure", "increment", "control", "step_dissipation",
+      "arc_tau"};
+  return i < IND_COLUMNS ? names[i] : "";
 }
 static void ind_values(void *content, double *v) {
   indirect *x = content;
@@ -232,25 +374,35 @@ static void ind_values(void *content, double *v) {
   v[1] = x->measure;
   v[2] = x->last_increment;
   v[3] = (double)x->step_phase;
+  v[4] = x->step_dissipation;
+  v[5] = x->step_tau;
 }
 
-/* checkpoint: lambda, measure, h, h_lambda, last increment (doubles),
-   phase (double 0/1) */
+/* checkpoint (doubles): lambda, measure, h, h_lambda, last increment,
+   phase (0/1/2), tau, hold (0/1), dm_last, progress, step dissipation,
+   step tau, step phase */
+#define IND_STATE 13
 static size_t ind_bytes(void *content) {
   (void)content;
-  return 6 * sizeof(double);
+  return IND_STATE * sizeof(double);
 }
 static void ind_save(void *content, void *buf) {
   indirect *x = content;
-  const double a[6] = {x->lambda, x->measure,       x->h,
-                       x->h_lambda, x->last_increment, (double)x->phase};
+  const double a[IND_STATE] = {
+      x->lambda,   x->measure,          x->h,
+      x->h_lambda, x->last_increment,   (double)x->phase,
+      x->tau,      (double)x->hold,     x->dm_last,
+      x->progress, x->step_dissipation, x->step_tau,
+      (double)x->step_phase};
   memcpy(buf, a, sizeof a);
 }
 static int ind_load(void *content, const void *buf) {
   indirect *x = content;
-  double a[6];
+  double a[IND_STATE];
   memcpy(a, buf, sizeof a);
-  if (!(a[5] == 0.0 || a[5] == 1.0) || !(a[2] > 0.0)) {
+  if (!(a[5] == 0.0 || a[5] == 1.0 || a[5] == 2.0) || !(a[2] > 0.0) ||
+      !(a[7] == 0.0 || a[7] == 1.0) ||
+      !(a[12] == 0.0 || a[12] == 1.0 || a[12] == 2.0)) {
     return LDPMP_ERROR(LDPMP_EIO, "indirect control: bad checkpoint state");
   }
   x->lambda = a[0];
@@ -259,7 +411,13 @@ static int ind_load(void *content, const void *buf) {
   x->h_lambda = a[3];
   x->last_increment = a[4];
   x->phase = (int)a[5];
-  x->step_phase = x->phase;
+  x->tau = a[6];
+  x->hold = (int)a[7];
+  x->dm_last = a[8];
+  x->progress = a[9];
+  x->step_dissipation = a[10];
+  x->step_tau = a[11];
+  x->step_phase = (int)a[12];
   return LDPMP_SUCCESS;
 }
 
@@ -275,7 +433,7 @@ static void ind_destroy(void *content) {
 static double ind_fraction(void *content, long step, double t) {
   const indirect *x = content;
   (void)t;
-  double f = x->o.target != 0.0 ? x->measure / x->o.target : 0.0;
+  double f = x->progress;
   if (x->o.max_steps > 0) {
     f = fmax(f, (double)step / (double)x->o.max_steps);
   }
@@ -348,6 +506,29 @@ int ldpmp_scheme_indirect_create(ldpmp_solver *solver,
   x->phase = opt->switch_dissipation >= 0.0 ? 0 : 1;
   x->step_phase = x->phase;
   x->measure = measure_of(x, ldpmp_solver_ext_values(solver));
+  x->progress = x->measure / opt->target;
+  if (x->o.arc_dissipation > 0.0) {
+    if (!(x->o.arc_min_dissipation > 0.0)) {
+      x->o.arc_min_dissipation =
+          x->o.arc_dissipation / pow(2.0, (double)opt->max_cuts);
+    }
+    if (!(x->o.arc_max_dissipation > 0.0)) {
+      x->o.arc_max_dissipation = x->o.arc_dissipation;
+    }
+    if (x->o.arc_min_dissipation > x->o.arc_dissipation ||
+        x->o.arc_max_dissipation < x->o.arc_dissipation ||
+        !(x->o.arc_switch_dissipation >= 0.0)) {
+      free(x->c);
+      free(x);
+      return LDPMP_ERROR(LDPMP_EINVAL, "indirect control: expected "
+                                       "arc_min_dissipation <= "
+                                       "arc_dissipation <= "
+                                       "arc_max_dissipation and "
+                                       "arc_switch_dissipation >= 0");
+    }
+  }
+  x->tau = x->o.arc_dissipation;
+  x->dm_last = x->h;
   out->content = x;
   out->ops = &indirect_ops;
   return LDPMP_SUCCESS;

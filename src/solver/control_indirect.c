@@ -56,6 +56,14 @@ static double reference(const ldpmp_solver *s, size_t e) {
   return s->bc->scale[e] * s->ld->channel_value[ch][0];
 }
 
+void ldpmp_solver_pattern_(const ldpmp_solver *s, double *P, double *Fref) {
+  for (size_t e = 0; e < s->ext_count; e++) {
+    int k = s->bc->kind[e];
+    P[e] = k == LDPMP_BC_DOF_PRESCRIBED ? reference(s, e) : 0.0;
+    Fref[e] = k == LDPMP_BC_DOF_FORCE ? reference(s, e) : 0.0;
+  }
+}
+
 /* evaluate at v_trial with the tangent: f, kfull, g_trial */
 static int evaluate(ldpmp_solver *s, double dt, ldpmp_lattice_tangent_kind tangent,
                     ldpmp_lattice_stats *acc) {
@@ -78,32 +86,25 @@ static int evaluate(ldpmp_solver *s, double dt, ldpmp_lattice_tangent_kind tange
   return LDPMP_SUCCESS;
 }
 
-/* the Newton loop proper; work arrays: P, Fref, gP (next), q, duq (nred),
-   y (ndof) */
-static int bordered(ldpmp_solver *s, double t0, double t1, const double *c,
-                    double m_target, double *lambda, ldpmp_solver_stats *st,
-                    double *P, double *Fref, double *gP, double *q,
-                    double *duq, double *y) {
+int ldpmp_solver_bordered_evaluate_(ldpmp_solver *s, double dt,
+                                    ldpmp_lattice_stats *acc) {
+  return evaluate(s, dt, s->opt.tangent, acc);
+}
+
+/* the Newton loop proper; work arrays: gP (next), q, duq (nred), y (ndof),
+   w (next) */
+static int bordered(ldpmp_solver *s, double t0, double t1,
+                    const ldpmp_bordered_constraint *con, double *lambda,
+                    ldpmp_solver_stats *st, const double *P,
+                    const double *Fref, double *gP, double *q, double *duq,
+                    double *y, double *w) {
   double dt = t1 - t0, lam = *lambda;
   memcpy(s->v_trial, s->v, s->ext_count * sizeof(double));
-  double cP = 0.0, m0 = 0.0;
   for (size_t e = 0; e < s->ext_count; e++) {
-    int k = s->bc->kind[e];
-    P[e] = k == LDPMP_BC_DOF_PRESCRIBED ? reference(s, e) : 0.0;
-    Fref[e] = k == LDPMP_BC_DOF_FORCE ? reference(s, e) : 0.0;
-    if (k == LDPMP_BC_DOF_PRESCRIBED) {
+    if (s->bc->kind[e] == LDPMP_BC_DOF_PRESCRIBED) {
       s->v_trial[e] = lam * P[e];
     }
-    if (c) {
-      cP += c[e] * P[e];
-      m0 += c[e] * s->v[e];
-    }
   }
-  if (!c) { /* load control on the pattern: the constraint is on lambda */
-    cP = 1.0;
-    m0 = lam;
-  }
-  double mtol = 1e-9 * (fabs(m_target) + fabs(m_target - m0)) + 1e-300;
   size_t n;
   const int *cp, *ri;
   ldpmp_lattice_pattern(s->lat, &n, &cp, &ri);
@@ -112,9 +113,9 @@ static int bordered(ldpmp_solver *s, double t0, double t1, const double *c,
   if (rc) {
     return rc;
   }
-  double rn = 0.0, fs = 0.0, gm = 0.0;
+  double rn = 0.0, fs = 0.0, G = 0.0;
   for (int it = 0;; it++) {
-    double r2 = 0.0, f2 = 0.0, m = 0.0;
+    double r2 = 0.0, f2 = 0.0;
     for (size_t r = 0; r < s->reduced_count; r++) {
       size_t e = (size_t)s->reduced_ext[r];
       double fe = lam * Fref[e];
@@ -126,29 +127,24 @@ static int bordered(ldpmp_solver *s, double t0, double t1, const double *c,
       if (s->bc->kind[e] == LDPMP_BC_DOF_PRESCRIBED) {
         f2 += s->g_trial[e] * s->g_trial[e];
       }
-      if (c) {
-        m += c[e] * s->v_trial[e];
-      }
-    }
-    if (!c) {
-      m = lam;
     }
     rn = sqrt(r2);
     fs = sqrt(f2);
-    gm = m_target - m;
-    if (!isfinite(rn) || !isfinite(lam)) {
-      return LDPMP_ERROR(LDPMP_ENUMERIC, "indirect control: non-finite "
-                                         "residual or load factor");
+    G = con->value(con->content, s, P, Fref, lam);
+    if (!isfinite(rn) || !isfinite(lam) || !isfinite(G)) {
+      return LDPMP_ERROR(LDPMP_ENUMERIC, "%s: non-finite residual, "
+                                         "constraint or load factor",
+                         con->name);
     }
     if (it > 0 && s->monitor) {
       s->monitor(s->monitor_user, it, rn);
     }
     double tol = s->opt.rtol_force * fmax(fs, s->force_scale_max) +
                  s->force_floor;
-    if (it > 0 && rn <= tol && fabs(gm) <= mtol) {
-      ldpmp_log_debug("t = %g s: indirect control converged in %d "
-                      "iterations, |R| = %.3e N, lambda = %.9g",
-                      t1, it, rn, lam);
+    if (it > 0 && rn <= tol && fabs(G) <= con->tol) {
+      ldpmp_log_debug("t = %g s: %s converged in %d iterations, "
+                      "|R| = %.3e N, lambda = %.9g",
+                      t1, con->name, it, rn, lam);
       st->iterations += it;
       st->residual = rn;
       s->force_scale_trial = fs;
@@ -167,8 +163,9 @@ static int bordered(ldpmp_solver *s, double t0, double t1, const double *c,
       it--;
       continue;
     }
-    /* q = dR/dlambda = Fref - K_{free,prescribed} P, from the tangent of
-       this evaluation (before factorize() reads it) */
+    /* q = dR/dlambda = Fref - K_{free,prescribed} P, and the constraint's
+       gradient, from the tangent of this evaluation (before factorize()
+       reads it) */
     ldpmp_solver_expand_(s, P, s->u);
     memset(y, 0, s->dof_count * sizeof(double));
     for (size_t j = 0; j < n; j++) {
@@ -185,6 +182,8 @@ static int bordered(ldpmp_solver *s, double t0, double t1, const double *c,
       size_t e = (size_t)s->reduced_ext[r];
       q[r] = Fref[e] - gP[e];
     }
+    double wl = 0.0;
+    con->gradient(con->content, s, P, Fref, lam, w, &wl);
     rc = ldpmp_solver_factorize_(s);
     st->factorizations++;
     if (!rc) {
@@ -196,20 +195,21 @@ static int bordered(ldpmp_solver *s, double t0, double t1, const double *c,
     if (rc) {
       return rc;
     }
-    double cR = 0.0, cq = cP;
+    /* G + w . (du + dl duq) + wl dl = 0 */
+    double wR = 0.0, wq = wl, wscale = fabs(wl);
     for (size_t r = 0; r < s->reduced_count; r++) {
       size_t e = (size_t)s->reduced_ext[r];
-      if (c) {
-        cR += c[e] * s->du[r];
-        cq += c[e] * duq[r];
-      }
+      wR += w[e] * s->du[r];
+      wq += w[e] * duq[r];
+      wscale += fabs(w[e] * duq[r]);
     }
-    if (!(fabs(cq) > 0.0) || !isfinite(cq)) {
+    if (!(fabs(wq) > con->singular * wscale) || !isfinite(wq)) {
       return LDPMP_ERROR(LDPMP_ESINGULAR,
-                         "indirect control: the controlled measure does not "
-                         "respond to the load factor at t = %g s", t1);
+                         "%s: the constraint does not respond to the load "
+                         "factor at t = %g s (%s)", con->name, t1,
+                         con->singular_hint);
     }
-    double dl = (gm - cR) / cq;
+    double dl = -(G + wR) / wq;
     lam += dl;
     for (size_t r = 0; r < s->reduced_count; r++) {
       size_t e = (size_t)s->reduced_ext[r];
@@ -226,28 +226,92 @@ static int bordered(ldpmp_solver *s, double t0, double t1, const double *c,
   }
   st->iterations += s->opt.max_iterations;
   return LDPMP_ERROR(LDPMP_ECONVERGE,
-                     "indirect control: Newton did not converge in %d "
-                     "iterations on t = %g .. %g s (|R| = %.3e N, measure "
-                     "off by %.3e m)",
-                     s->opt.max_iterations, t0, t1, rn, gm);
+                     "%s: Newton did not converge in %d iterations on "
+                     "t = %g .. %g s (|R| = %.3e N, constraint off by "
+                     "%.3e %s)",
+                     con->name, s->opt.max_iterations, t0, t1, rn, G,
+                     con->unit);
+}
+
+int ldpmp_solver_bordered_(ldpmp_solver *s, double t0, double t1,
+                           ldpmp_bordered_constraint *con, double *lambda,
+                           ldpmp_solver_stats *st) {
+  int rce = ldpmp_solver_apply_environment(s, t0, t1);
+  if (rce) {
+    return rce;
+  }
+  size_t ne = s->ext_count, nr = s->reduced_count;
+  double *P = malloc((5 * ne + 2 * nr + s->dof_count + 1) * sizeof(double));
+  if (!P) {
+    return LDPMP_ERROR(LDPMP_ENOMEM, "%s: out of memory", con->name);
+  }
+  double *Fref = P + ne, *gP = Fref + ne, *w = gP + ne, *q = w + ne,
+         *duq = q + nr, *y = duq + nr;
+  ldpmp_solver_pattern_(s, P, Fref);
+  int rc = con->begin ? con->begin(con->content, s, P, Fref, *lambda) : 0;
+  if (!rc) {
+    rc = bordered(s, t0, t1, con, lambda, st, P, Fref, gP, q, duq, y, w);
+  }
+  free(P);
+  return rc;
+}
+
+/* ------------------------------------------- the linear measure c . v */
+typedef struct {
+  const double *c; /* NULL: the load factor itself */
+  double target;
+} linear_measure;
+
+static double lin_value(void *content, const ldpmp_solver *s, const double *P,
+                        const double *Fref, double lam) {
+  const linear_measure *x = content;
+  (void)P;
+  (void)Fref;
+  if (!x->c) {
+    return lam - x->target;
+  }
+  double m = 0.0;
+  for (size_t e = 0; e < s->ext_count; e++) {
+    m += x->c[e] * s->v_trial[e];
+  }
+  return m - x->target;
+}
+static void lin_gradient(void *content, const ldpmp_solver *s,
+                         const double *P, const double *Fref, double lam,
+                         double *w, double *wl) {
+  const linear_measure *x = content;
+  (void)Fref;
+  (void)lam;
+  double cP = 0.0;
+  for (size_t e = 0; e < s->ext_count; e++) {
+    w[e] = x->c ? x->c[e] : 0.0;
+    cP += w[e] * P[e];
+  }
+  *wl = x->c ? cP : 1.0;
 }
 
 int ldpmp_solver_solve_indirect(ldpmp_solver *s, double t0, double t1,
                                 const double *c, double m_target,
                                 double *lambda, ldpmp_solver_stats *st) {
-  int rce = ldpmp_solver_apply_environment(s, t0, t1);
-  if (rce) {
-    return rce;
+  linear_measure lm = {.c = c, .target = m_target};
+  ldpmp_bordered_constraint con = {
+      .content = &lm,
+      .value = lin_value,
+      .gradient = lin_gradient,
+      .singular = 0.0,
+      .name = "indirect control",
+      .unit = "m",
+      .singular_hint = "the controlled measure is not moved by the load"};
+  /* the tolerance on the measure: relative to the target and to the
+     step's increment */
+  double m0 = *lambda;
+  if (c) {
+    m0 = 0.0;
+    for (size_t e = 0; e < s->ext_count; e++) {
+      m0 += c[e] * s->v[e];
+    }
   }
-  double *P = malloc((3 * s->ext_count + 2 * s->reduced_count + s->dof_count + 1) *
-                     sizeof(double));
-  if (!P) {
-    return LDPMP_ERROR(LDPMP_ENOMEM, "indirect control: out of memory");
-  }
-  double *Fref = P + s->ext_count, *gP = Fref + s->ext_count, *q = gP + s->ext_count,
-         *duq = q + s->reduced_count, *y = duq + s->reduced_count;
-  int rc = bordered(s, t0, t1, c, m_target, lambda, st, P, Fref, gP, q, duq,
-                    y);
-  free(P);
-  return rc;
+  con.tol = 1e-9 * (fabs(m_target) + fabs(m_target - m0)) + 1e-300;
+  return ldpmp_solver_bordered_(s, t0, t1, &con, lambda, st);
 }
+

@@ -10,6 +10,7 @@ libldpmp_la_SOURCES += src/solver/bc.c src/solver/loading.c \
 	src/solver/blas_threads.c src/solver/blas_threads.h \
 	src/solver/partition.c src/solver/partition.h \
 	src/solver/control_indirect.c \
+	src/solver/control_dissipation.c \
 	src/solver/ts_structure_cvode.c src/solver/ts_structure_nvector.c \
 	src/solver/ts_structure_model.c src/solver/ts_structure_impl.h \
 	src/solver/ts_structure_sunls.c src/solver/ts_structure_sunls.h \

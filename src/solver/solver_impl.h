@@ -99,6 +99,54 @@ void ldpmp_solver_set_prescribed_(const ldpmp_solver *s, double t, double *v);
 double ldpmp_solver_external_force_(const ldpmp_solver *s, size_t e,
                                     double t);
 
+/* control_indirect.c: the bordered Newton on the load factor lambda under
+   one scalar constraint G(v, lambda) = 0 (src/solver/control_*.c). The
+   prescribed DOFs are lambda P, the force DOFs carry lambda Fref (the
+   loading's pattern, ldpmp_solver_pattern_). After each evaluation at
+   (s->v_trial, lambda) (s->g_trial and s->k_full are of it), value()
+   returns G and gradient() its derivatives: w[e] = dG/dv_e over the
+   extended DOFs (the FREE and FORCE ones are read) and *wl = dG/dlambda
+   with the prescribed DOFs moving as lambda P. Converged when the force
+   residual meets the solver's tolerance and |G| <= tol; |dG/dlambda|
+   along the Newton direction below singular times its scale is
+   LDPMP_ESINGULAR. */
+typedef struct {
+  void *content;
+  /* optional: before the first evaluation (committed state in s) */
+  int (*begin)(void *content, const ldpmp_solver *s, const double *P,
+               const double *Fref, double lambda0);
+  double (*value)(void *content, const ldpmp_solver *s, const double *P,
+                  const double *Fref, double lambda);
+  void (*gradient)(void *content, const ldpmp_solver *s, const double *P,
+                   const double *Fref, double lambda, double *w, double *wl);
+  double tol;
+  double singular;
+  const char *name;          /* in messages: "indirect control" */
+  const char *unit;          /* of G */
+  const char *singular_hint; /* why a singular constraint happens */
+} ldpmp_bordered_constraint;
+
+int ldpmp_solver_bordered_(ldpmp_solver *s, double t0, double t1,
+                           ldpmp_bordered_constraint *con, double *lambda,
+                           ldpmp_solver_stats *st);
+/* the pattern: P (prescribed DOFs) and Fref (force DOFs) at lambda = 1 */
+void ldpmp_solver_pattern_(const ldpmp_solver *s, double *P, double *Fref);
+/* evaluate the lattice at s->v_trial with the solver's tangent: s->f,
+   s->k_full, s->g_trial (for tests of a constraint's derivative) */
+int ldpmp_solver_bordered_evaluate_(ldpmp_solver *s, double dt,
+                                    ldpmp_lattice_stats *acc);
+
+/* control_dissipation.c: the constraint's state (for its unit test) */
+typedef struct {
+  double tau, lambda0, R0, Fv0;
+  double *u, *y; /* dof_count each */
+  ldpmp_bordered_constraint *con;
+} ldpmp_solver_dissipation_;
+int ldpmp_solver_dissipation_init_(const ldpmp_solver *s, double tau,
+                                   ldpmp_solver_dissipation_ *x,
+                                   ldpmp_bordered_constraint *con);
+void ldpmp_solver_dissipation_free_(ldpmp_solver_dissipation_ *x);
+
 /* Set the facet law's environmental shift factors of the interval
  * [t0, t1] on the lattice (no-op without an environment). solver.c */
 int ldpmp_solver_apply_environment(ldpmp_solver *s, double t0, double t1);
