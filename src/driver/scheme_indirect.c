@@ -277,6 +277,21 @@ static int ind_arc(indirect *x, ldpmp_solver *solver, double t,
   for (int cuts = 0;; cuts++) {
     double lam = x->lambda;
     int rc = ldpmp_solver_solve_dissipation(solver, t, t_end, tau, &lam, st);
+    double dm = rc == LDPMP_SUCCESS
+                    ? measure_of(x, ldpmp_solver_trial_values(solver)) -
+                          x->measure
+                    : 0.0;
+    if (rc == LDPMP_SUCCESS &&
+        (!(lam * x->lambda > 0.0) || fabs(dm) > x->o.max_increment)) {
+      /* the release met far from the committed state: by reversing the
+         load, or by a jump of the measure beyond the largest increment
+         (an unloading branch on which facets dissipate in friction, not
+         the path of the crack): a smaller release, else the measure */
+      rc = LDPMP_ERROR(LDPMP_ECONVERGE, "dissipation control: the release "
+                       "of %.3e J is met at load factor %.6g (from %.6g) and "
+                       "a measure change of %.3e m (largest %.3e m)",
+                       tau, lam, x->lambda, dm, x->o.max_increment);
+    }
     if (rc == LDPMP_SUCCESS) {
       ldpmp_solver_accept(solver, t_end);
       x->lambda = lam;

@@ -11,7 +11,7 @@ one() { # NAME DMIN DMAX SEED
       "$STUDY_SRC/specimen.cfg.in" > "$STUDY_OUT/$1.cfg"
   t0=$(date +%s)
   rc=0
-  timeout 900 "$LDPMP" run --no-plot --overwrite "$STUDY_OUT/$1.cfg" > "$STUDY_OUT/$1.log" 2>&1 || rc=$?
+  timeout "${LDPMP_STUDY14_TIMEOUT:-900}" "$LDPMP" run --no-plot --overwrite "$STUDY_OUT/$1.cfg" > "$STUDY_OUT/$1.log" 2>&1 || rc=$?
   t1=$(date +%s)
   echo "$1 $3 $4 $rc $((t1 - t0))" >> "$STUDY_OUT/runs.txt"
   [ $rc -eq 0 ] || echo "NOTE|run $1 ended with exit $rc after $((t1 - t0)) s: $(grep 'error' "$STUDY_OUT/$1.log" | tail -n 1)"
