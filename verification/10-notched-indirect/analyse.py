@@ -2,7 +2,8 @@
 under displacement control: the same force-displacement curve where both
 exist (distance of every displacement-control point to the indirect
 polyline), the same dissipated energy at the common final displacement,
-energy balance, Newton iterations per step before and after the peak."""
+energy balance, Newton iterations per step before and after the peak; and
+the run under the dissipation-based arc-length control against both."""
 import csv
 import math
 import os
@@ -24,14 +25,15 @@ for line in open(os.path.join(out, "runs.txt")):
     name, code, secs = line.split()
     rc[name] = (int(code), int(secs))
 runs = {}
-for name in ("indirect", "displacement"):
+for name in ("indirect", "displacement", "arc"):
     path = os.path.join(out, "runs", name, "run.csv")
     rows = list(csv.DictReader(open(path))) if os.path.exists(path) else []
     runs[name] = rows
 check("both runs exit 0 (indirect %s, displacement %s)" % (rc.get("indirect", ("?",))[0],
       rc.get("displacement", ("?",))[0]),
-      max(abs(rc.get(n, (1, 0))[0]) for n in runs), all(rc.get(n, (1, 0))[0] == 0 for n in runs), "= 0")
-ind, dc = runs["indirect"], runs["displacement"]
+      max(abs(rc.get(n, (1, 0))[0]) for n in ("indirect", "displacement")),
+      all(rc.get(n, (1, 0))[0] == 0 for n in ("indirect", "displacement")), "= 0")
+ind, dc, arc = runs["indirect"], runs["displacement"], runs.pop("arc")
 if not ind or not dc:
     print("NOTE|a run produced no rows; nothing to compare")
     sys.exit(0)
@@ -81,9 +83,47 @@ for name, rows in runs.items():
 snap = any(ui[k + 1] < ui[k] for k in range(len(ui) - 1))
 print("NOTE|indirect run: the platen displacement %s along the path"
       % ("decreases somewhere (snap-back)" if snap else "grows monotonically (no snap-back with these values)"))
+# the arc run: exit 0, the arc in control on part of the path, every state
+# on the indirect polyline, the dissipated energy against displacement
+# control at the arc run's final platen displacement (linear between its
+# steps), energy balance
+n_arc = sum(1 for r in arc if r.get("control") == "2")
+check("arc run exits 0 with the arc in control (%d of %d steps)" % (n_arc, len(arc)),
+      rc.get("arc", (1, 0))[0], rc.get("arc", (1, 0))[0] == 0 and n_arc > 0, "= 0, arc steps > 0")
+ua, fa = [0.0] + U(arc), [0.0] + F(arc)
+if arc:
+    da = 0.0
+    for u, f in zip(ua, fa):
+        p = (u / Ue, f / Fp)
+        da = max(da, min(dist(p, poly[k], poly[k + 1]) for k in range(len(poly) - 1)))
+    check("arc run: max distance of its states to the indirect curve, in (U/U_end, F/F_peak)",
+          da, da <= 0.02, "<= 0.02")
+    Da, Ua = float(arc[-1]["dissipated_J"]), ua[-1]
+    Dd_at = None
+    dd = [0.0] + [float(r["dissipated_J"]) for r in dc]
+    for k in range(len(ud) - 1):
+        if ud[k] <= Ua <= ud[k + 1] and ud[k + 1] > ud[k]:
+            t = (Ua - ud[k]) / (ud[k + 1] - ud[k])
+            Dd_at = dd[k] + t * (dd[k + 1] - dd[k])
+    if Dd_at is None:
+        Dd_at = dd[-1]
+    check("arc run: dissipated energy at its final displacement %.4g mm against displacement "
+          "control there: |D_arc - D_disp| / D_disp" % (1e3 * Ua),
+          abs(Da - Dd_at) / Dd_at, abs(Da - Dd_at) <= 0.02 * Dd_at, "<= 0.02")
+    eb = max(abs(float(r["energy_error"])) for r in arc)
+    check("arc run: energy balance max |energy_error|", eb, eb <= 1e-6, "<= 1e-6")
+    sd = [abs(float(r["step_dissipation"]) - float(r["arc_tau"])) / float(r["arc_tau"])
+          for r in arc if r.get("control") == "2"]
+    print("NOTE|arc run: %d steps in %d s (%d under the arc, %d Newton iterations in all); "
+          "dissipated %.5g J; facet-law dissipation of an arc step against its prescribed "
+          "release: largest relative difference %.2g"
+          % (len(arc), rc.get("arc", (0, 0))[1], n_arc, sum(int(r["newton_iterations"]) for r in arc),
+             Da, max(sd) if sd else float("nan")))
 fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4.5))
 a1.plot([1e3 * u for u in ui], fi, "C0o-", ms=3, lw=1, label="indirect control (CMOD)")
 a1.plot([1e3 * u for u in ud], fd, "C3x", ms=4, label="displacement control")
+if arc:
+    a1.plot([1e3 * u for u in ua], fa, "C2+", ms=5, label="dissipation control (arc)")
 a1.set_xlabel("right platen displacement (mm)")
 a1.set_ylabel("force (N)")
 a1.grid(True, alpha=0.3)
