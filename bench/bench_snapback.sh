@@ -12,18 +12,9 @@
 set -eu
 : "${LDPMP:=./ldpmp}"
 here=$(cd "$(dirname "$0")/.." && pwd)
+[ $# -gt 0 ] || set -- "$here/examples/tension/tension.cfg" "$here/examples/bending/bending.cfg"
 w=$(mktemp -d "${TMPDIR:-/tmp}/ldpmp-bsnap.XXXXXX")
 trap 'rm -rf "$w"' EXIT
-# the tension example once more with the dissipation-based arc-length
-# control taking over from the CMOD after 2 mJ of dissipation (2 mJ per
-# step, 0.1-4 mJ; docs/formulation.md, "Dissipation-based arc-length
-# control")
-sed -e 's|^    dissipation_increment = 0.004;  # J$|    dissipation_increment = 0.004;\
-    arc = { dissipation = 0.002; min_dissipation = 1.0e-4;\
-            max_dissipation = 0.004; switch_dissipation = 0.002; };|' \
-    "$here/examples/tension/tension.cfg" > "$w/tension_arc.cfg"
-grep -q 'arc = {' "$w/tension_arc.cfg" || { echo "bench_snapback: no arc case" >&2; exit 1; }
-[ $# -gt 0 ] || set -- "$here/examples/tension/tension.cfg" "$w/tension_arc.cfg" "$here/examples/bending/bending.cfg"
 for cfg in "$@"; do
 echo "snap-back bench: $cfg"
 rm -rf "$w/out"

@@ -252,6 +252,11 @@ void ldpmp_lattice_commit(ldpmp_lattice *lat, const double *u);
 void ldpmp_lattice_energies(const ldpmp_lattice *lat, double *internal,
                             double *dissipated);
 
+/** Largest increase of a facet's damage in the last trial evaluation over
+ *  the committed state (0 when every facet holds or unloads; one process:
+ *  the facets of this rank after ldpmp_lattice_distribute). */
+double ldpmp_lattice_trial_damage_growth(const ldpmp_lattice *lat);
+
 /** The energies of ldpmp_lattice_energies by group of facets: facet k
  *  belongs to group @p facet_group[k] < @p group_count; internal[g] and
  *  dissipated[g] (J, group_count each) sum to the totals (to rounding).

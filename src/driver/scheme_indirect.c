@@ -203,9 +203,11 @@ static int ind_advance(void *content, ldpmp_solver *solver, double t,
     int rc2 = ind_arc(x, solver, ldpmp_solver_time(solver), t_end, &acc,
                       &cuts);
     if (rc2) {
+      char msg2[1024];
+      snprintf(msg2, sizeof msg2, "%s", ldpmp_error_message());
       return LDPMP_ERROR(rc2, "indirect control: neither the measure (%s) "
-                              "nor the dissipation control (%s) finds the "
-                              "next state", msg, ldpmp_error_message());
+                              "nor the dissipation control finds the next "
+                              "state (%s)", msg, msg2);
     }
     rc = 0;
   }
@@ -277,20 +279,19 @@ static int ind_arc(indirect *x, ldpmp_solver *solver, double t,
   for (int cuts = 0;; cuts++) {
     double lam = x->lambda;
     int rc = ldpmp_solver_solve_dissipation(solver, t, t_end, tau, &lam, st);
-    double dm = rc == LDPMP_SUCCESS
-                    ? measure_of(x, ldpmp_solver_trial_values(solver)) -
-                          x->measure
-                    : 0.0;
-    if (rc == LDPMP_SUCCESS &&
-        (!(lam * x->lambda > 0.0) || fabs(dm) > x->o.max_increment)) {
-      /* the release met far from the committed state: by reversing the
-         load, or by a jump of the measure beyond the largest increment
-         (an unloading branch on which facets dissipate in friction, not
-         the path of the crack): a smaller release, else the measure */
+    double grow = rc == LDPMP_SUCCESS
+                      ? ldpmp_lattice_trial_damage_growth(
+                            ldpmp_solver_lattice(solver))
+                      : 0.0;
+    if (rc == LDPMP_SUCCESS && (!(lam * x->lambda > 0.0) || !(grow > 0.0))) {
+      /* the release met without the path of the loading: by reversing
+         the load, or with no facet's damage growing (the specimen unloads
+         and facets dissipate in friction, or a closed crack cycles): a
+         smaller release, else the measure */
       rc = LDPMP_ERROR(LDPMP_ECONVERGE, "dissipation control: the release "
-                       "of %.3e J is met at load factor %.6g (from %.6g) and "
-                       "a measure change of %.3e m (largest %.3e m)",
-                       tau, lam, x->lambda, dm, x->o.max_increment);
+                       "of %.3e J is met at load factor %.6g (from %.6g) "
+                       "%s", tau, lam, x->lambda,
+                       grow > 0.0 ? "" : "with no facet's damage growing");
     }
     if (rc == LDPMP_SUCCESS) {
       ldpmp_solver_accept(solver, t_end);

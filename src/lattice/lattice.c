@@ -530,6 +530,14 @@ void ldpmp_lattice_energies(const ldpmp_lattice *L, double *internal,
   }
 }
 
+double ldpmp_lattice_trial_damage_growth(const ldpmp_lattice *L) {
+  double g = 0.0;
+  for (size_t k = 0; k < L->facet_count; k++) {
+    g = fmax(g, L->st_new[k].damage - L->st_old[k].damage);
+  }
+  return g;
+}
+
 void ldpmp_lattice_energies_grouped(const ldpmp_lattice *L,
                                     const size_t *facet_group,
                                     size_t group_count, double *internal,
