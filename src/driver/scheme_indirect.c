@@ -148,6 +148,16 @@ static int recoverable(int rc) {
          rc == LDPMP_ESINGULAR;
 }
 
+/* the iteration rule of the next step's size: 1/growth after cuts or a
+   hard step, growth after an easy one */
+static double step_factor(const indirect *x, int cuts, long iterations) {
+  if (cuts > 0 || (x->o.hard_iterations > 0 &&
+                   iterations > x->o.hard_iterations)) {
+    return 1.0 / x->o.growth;
+  }
+  return iterations <= x->o.easy_iterations ? x->o.growth : 1.0;
+}
+
 /* the measure takes the step over from the committed state */
 static int measure_takes_over(indirect *x, ldpmp_solver *solver,
                               double t_end, ldpmp_solver_stats *st,
@@ -231,13 +241,7 @@ static int ind_advance(void *content, ldpmp_solver *solver, double t,
   info->cuts = cuts;
   if (x->step_phase == 2) {
     /* the next release: grown after an easy step, cut after a hard one */
-    double f = 1.0;
-    if (cuts > 0 || (x->o.hard_iterations > 0 &&
-                     acc.iterations > x->o.hard_iterations)) {
-      f = 1.0 / x->o.growth;
-    } else if (acc.iterations <= x->o.easy_iterations) {
-      f = x->o.growth;
-    }
+    double f = step_factor(x, cuts, acc.iterations);
     x->last_increment = x->measure - m_start;
     x->tau = fmin(x->o.arc_max_dissipation,
                   fmax(x->o.arc_min_dissipation, x->step_tau * f));
@@ -248,13 +252,7 @@ static int ind_advance(void *content, ldpmp_solver *solver, double t,
   double hmin = load ? 0.0 : x->o.min_increment;
   double hmax = load ? x->o.lambda_increment : x->o.max_increment;
   x->last_increment = x->dx;
-  double f = 1.0;
-  if (cuts > 0 || (x->o.hard_iterations > 0 &&
-                   acc.iterations > x->o.hard_iterations)) {
-    f = 1.0 / x->o.growth;
-  } else if (acc.iterations <= x->o.easy_iterations) {
-    f = x->o.growth;
-  }
+  double f = step_factor(x, cuts, acc.iterations);
   if (!load && x->o.dissipation_increment > 0.0) {
     /* aim the next step at the prescribed dissipation (the step's own
        dissipation predicts the next one's per unit of the measure) */
