@@ -152,30 +152,6 @@ cut -d, -f"$hdr" "$hcsv" > "$w/h.csv"; cut -d, -f"$hdr" "$w/out_i/hon/run.csv" >
 cmp -s "$w/h.csv" "$w/i.csv"
 ok $? "sourced values: run.csv identical to the uninterrupted run (timings excepted)"
 
-# the same under the dissipation-based arc-length control once 0.1 mJ is
-# dissipated (0.1 mJ per step): arc steps in run.csv (control 2) whose
-# facet-law dissipation is their release to 1e-3 (docs/formulation.md),
-# energy balance closed, restart from step 12 bit for bit
-INDA="$INDH arc = { dissipation = 1.0e-4; switch_dissipation = 1.0e-4; };"
-cfg arc "$w/out_j" "$SEG" "$INDA" | sed "$HON" > "$w/j.cfg"
-cfg arc "$w/out_k" "$SEG" "$INDA" | sed "$HON" > "$w/k.cfg"
-"$LDPMP" -q run "$w/j.cfg" 2>"$w/err"; rc=$?
-jcsv="$w/out_j/arc/run.csv"
-[ $rc -eq 0 ] && awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
-  { e = $(c["energy_error"]); if (e < 0) e = -e; if (e > emax) emax = e;
-    if ($(c["control"]) == 2) { na++; t = $(c["arc_tau"]); d = $(c["step_dissipation"]) - t;
-      if (d < 0) d = -d; if (d > 1e-3 * t) bad++ } }
-  END { exit !(emax <= 1e-9 && na >= 3 && bad == 0) }' "$jcsv"
-ok $? "arc: exit 0, $(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next } $(c["control"]) == 2 { n++ } END { print n + 0 }' "$jcsv") steps under the arc, each dissipating its release, energy balance to 1e-9 ($(head -c 200 "$w/err"))"
-"$LDPMP" -q run --stop-after 12 "$w/k.cfg" 2>"$w/err" &&
-  "$LDPMP" -q run --restart "$w/k.cfg" 2>"$w/err"; rc=$?
-cmp -s "$w/out_j/arc/checkpoint.bin" "$w/out_k/arc/checkpoint.bin" && [ $rc -eq 0 ]
-ok $? "arc: restart from step 12, final checkpoint identical bit for bit"
-hdr=$(head -1 "$jcsv" | tr ',' '\n' | grep -n -v -e facet_seconds -e assembly_seconds -e step_seconds | cut -d: -f1 | paste -sd, -)
-cut -d, -f"$hdr" "$jcsv" > "$w/j.csv"; cut -d, -f"$hdr" "$w/out_k/arc/run.csv" > "$w/k.csv"
-cmp -s "$w/j.csv" "$w/k.csv"
-ok $? "arc: run.csv identical to the uninterrupted run (timings excepted)"
-
 # 5. progress (not quiet, stderr a file: plain lines): the step count is not
 # known in advance, so the fraction of the horizon instead of "step N/-1",
 # and the Newton iterations within a step

@@ -168,8 +168,9 @@ typedef struct {
    *  increment finds no equilibrium after its cuts; it hands the step
    *  back to the measure when it cannot release its energy (the path
    *  would unload elastically everywhere, or no convergence down to
-   *  arc_min_dissipation), and takes over again once a measure step
-   *  dissipates at least arc_min_dissipation. The released energy per
+   *  arc_min_dissipation), and takes over again once the measure has
+   *  dissipated the release it could not meet (the cuts of its attempts
+   *  do not shorten the measure's increment). The released energy per
    *  step grows by @c growth after easy steps and shrinks after hard
    *  ones, within [arc_min_dissipation, arc_max_dissipation] (<= 0:
    *  arc_dissipation / 2^max_cuts and arc_dissipation). An arc step lasts

@@ -15,9 +15,7 @@ const ldpmp_key ldpmp_schema_indirect_arc[] = {
             "control\"); 0: no arc"},
     {.name = "min_dissipation", .type = LDPMP_KEY_REAL, .unit = "J",
      .def = "0", .range = "[0, inf)",
-     .doc = "smallest release after cuts (and the dissipation of a measure "
-            "step after which the arc takes over again); 0: dissipation / "
-            "2^max_cuts"},
+     .doc = "smallest release after cuts; 0: dissipation / 2^max_cuts"},
     {.name = "max_dissipation", .type = LDPMP_KEY_REAL, .unit = "J",
      .def = "0", .range = "[0, inf)",
      .doc = "largest release after growth; 0: dissipation"},

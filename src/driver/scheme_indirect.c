@@ -33,8 +33,9 @@ typedef struct {
   double lambda, measure, h, h_lambda;
   int phase;       /* 0: load control, 1: measure, 2: dissipation */
   double tau;      /* next arc step's release (J) */
-  int hold;        /* 1: the arc handed back; the measure until a step
-                      dissipates arc_min_dissipation */
+  double hold;     /* < 0: none; else the dissipated energy (J) when the
+                      arc handed back: the measure keeps the steps until
+                      tau more is dissipated */
   double dm_last;  /* |measure increment| of the last step (m) */
   double progress; /* largest measure / target so far */
   double step_dissipation, step_tau; /* of the last step (J) */
@@ -100,7 +101,7 @@ static int ind_begin_step(void *content, long step, double t,
                      dissipated, x->o.switch_dissipation, step, x->lambda);
     }
   }
-  if (x->phase == 1 && x->o.arc_dissipation > 0.0 && !x->hold &&
+  if (x->phase == 1 && x->o.arc_dissipation > 0.0 && x->hold < 0.0 &&
       dissipated > x->o.arc_switch_dissipation) {
     x->phase = 2;
     ldpmp_log_info("indirect control: dissipation %.3e J exceeds %.3e J at "
@@ -176,7 +177,7 @@ static int ind_advance(void *content, ldpmp_solver *solver, double t,
   indirect *x = content;
   ldpmp_solver_stats acc;
   memset(&acc, 0, sizeof acc);
-  int cuts = 0;
+  int cuts = 0, arc_cuts = 0;
   const double m_start = x->measure;
   x->step_tau = 0.0;
   int rc = x->step_phase == 2 ? ind_arc(x, solver, t, t_end, &acc, &cuts)
@@ -195,7 +196,9 @@ static int ind_advance(void *content, ldpmp_solver *solver, double t,
     ldpmp_log_info("indirect control: dissipation control failed at "
                    "measure %.6g m (%s): the measure takes over",
                    x->measure, ldpmp_error_message());
-    x->hold = 1;
+    x->hold = dissipated_now(x);
+    arc_cuts = cuts; /* the measure's increment is not cut for them */
+    cuts = 0;
     rc = measure_takes_over(x, solver, t_end, &acc, &cuts);
   }
   if (rc && x->step_phase == 1 && x->o.arc_dissipation > 0.0 &&
@@ -208,7 +211,7 @@ static int ind_advance(void *content, ldpmp_solver *solver, double t,
                    "the dissipation control takes over",
                    x->measure, msg);
     x->phase = x->step_phase = 2;
-    x->hold = 0;
+    x->hold = -1.0;
     x->dx = x->tau;
     int rc2 = ind_arc(x, solver, ldpmp_solver_time(solver), t_end, &acc,
                       &cuts);
@@ -229,16 +232,16 @@ static int ind_advance(void *content, ldpmp_solver *solver, double t,
   if (x->o.target != 0.0) {
     x->progress = fmax(x->progress, x->measure / x->o.target);
   }
-  if (x->hold && x->step_phase == 1 &&
-      x->step_dissipation >= x->o.arc_min_dissipation) {
-    x->hold = 0; /* energy is released again: the arc may take over */
+  if (x->hold >= 0.0 && x->step_phase == 1 &&
+      dissipated_now(x) - x->hold >= x->tau) {
+    x->hold = -1.0; /* tau released again: the arc may take over */
   }
   const int load = x->step_phase == 0;
   info->iterations = acc.iterations;
   info->factorizations = acc.factorizations;
   info->residual = acc.residual;
   info->lattice = acc.lattice;
-  info->cuts = cuts;
+  info->cuts = cuts + arc_cuts;
   if (x->step_phase == 2) {
     /* the next release: grown after an easy step, cut after a hard one */
     double f = step_factor(x, cuts, acc.iterations);
@@ -393,8 +396,8 @@ static void ind_values(void *content, double *v) {
 }
 
 /* checkpoint (doubles): lambda, measure, h, h_lambda, last increment,
-   phase (0/1/2), tau, hold (0/1), dm_last, progress, step dissipation,
-   step tau, step phase */
+   phase (0/1/2), tau, hold (J, < 0: none), dm_last, progress, step
+   dissipation, step tau, step phase */
 #define IND_STATE 13
 static size_t ind_bytes(void *content) {
   (void)content;
@@ -405,7 +408,7 @@ static void ind_save(void *content, void *buf) {
   const double a[IND_STATE] = {
       x->lambda,   x->measure,          x->h,
       x->h_lambda, x->last_increment,   (double)x->phase,
-      x->tau,      (double)x->hold,     x->dm_last,
+      x->tau,      x->hold,             x->dm_last,
       x->progress, x->step_dissipation, x->step_tau,
       (double)x->step_phase};
   memcpy(buf, a, sizeof a);
@@ -415,7 +418,7 @@ static int ind_load(void *content, const void *buf) {
   double a[IND_STATE];
   memcpy(a, buf, sizeof a);
   if (!(a[5] == 0.0 || a[5] == 1.0 || a[5] == 2.0) || !(a[2] > 0.0) ||
-      !(a[7] == 0.0 || a[7] == 1.0) ||
+      !isfinite(a[7]) ||
       !(a[12] == 0.0 || a[12] == 1.0 || a[12] == 2.0)) {
     return LDPMP_ERROR(LDPMP_EIO, "indirect control: bad checkpoint state");
   }
@@ -426,7 +429,7 @@ static int ind_load(void *content, const void *buf) {
   x->last_increment = a[4];
   x->phase = (int)a[5];
   x->tau = a[6];
-  x->hold = (int)a[7];
+  x->hold = a[7];
   x->dm_last = a[8];
   x->progress = a[9];
   x->step_dissipation = a[10];
@@ -542,6 +545,7 @@ int ldpmp_scheme_indirect_create(ldpmp_solver *solver,
     }
   }
   x->tau = x->o.arc_dissipation;
+  x->hold = -1.0;
   x->dm_last = x->h;
   out->content = x;
   out->ops = &indirect_ops;
