@@ -27,6 +27,8 @@
  *     1e-4: no cascade of Newton convergence failures, and the looser
  *     tolerance takes fewer steps (with the Jacobian re-used over CVODE's
  *     default 51 steps: 38 failures and 316 steps at 1e-3, 256 at 1e-4). */
+#define _POSIX_C_SOURCE 200809L /* clock_gettime in vstructure.h */
+
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
