@@ -14,10 +14,7 @@ if [ "${LDPMP_HAVE_PETSC:-yes}" = no ]; then
   echo "bench_mpi: ldpmp built without PETSc/MPI, skipped"; exit 0
 fi
 command -v "$MPIEXEC" >/dev/null 2>&1 || { echo "bench_mpi: no $MPIEXEC, skipped"; exit 0; }
-OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMP_NUM_THREADS=1
-OMPI_MCA_mpi_yield_when_idle=1
-export OMPI_ALLOW_RUN_AS_ROOT OMPI_ALLOW_RUN_AS_ROOT_CONFIRM OMP_NUM_THREADS \
-  OMPI_MCA_mpi_yield_when_idle
+. "$(dirname "$0")/../tests/mpi_env.sh"
 w=$(mktemp -d "${TMPDIR:-/tmp}/ldpmp-bench-mpi.XXXXXX") || exit 1
 trap 'rm -rf "$w"' EXIT
 size=${LDPMP_BENCH_MPI_SIZE:-0.040}

@@ -18,15 +18,7 @@ if ! command -v "$MPIEXEC" >/dev/null 2>&1; then
 fi
 n=0; failed=0
 ok() { n=$((n+1)); if [ "$1" -eq 0 ]; then echo "ok $n - $2"; else echo "not ok $n - $2"; failed=$((failed+1)); fi; }
-# OpenMPI as root in containers, more ranks than cores, one thread a rank
-OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMP_NUM_THREADS=1
-OMPI_MCA_mpi_yield_when_idle=1
-# sanitizer builds: full stacks for tests/fuzz/lsan.supp (see test_run_petsc.sh)
-ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}fast_unwind_on_malloc=0"
-OMPI_MCA_mca_base_component_disable_dlclose=1
-export OMPI_ALLOW_RUN_AS_ROOT OMPI_ALLOW_RUN_AS_ROOT_CONFIRM OMP_NUM_THREADS \
-  OMPI_MCA_mpi_yield_when_idle \
-  ASAN_OPTIONS OMPI_MCA_mca_base_component_disable_dlclose
+. "${top_srcdir:-$(dirname "$0")/..}/tests/mpi_env.sh"
 w=$(mktemp -d "${TMPDIR:-/tmp}/ldpmp-mpi.XXXXXX") || exit 1
 trap 'rm -rf "$w"' EXIT
 mkdir -p "$w/tmp"

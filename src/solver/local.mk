@@ -42,7 +42,7 @@ tests_test_linsolve_petsc_SOURCES = tests/test_linsolve_petsc.c tests/mesh_util.
 tests_test_linsolve_petsc_LDADD = libldpmp.la $(LDPMP_DEPS_LIBS)
 TESTS += tests/test_linsolve_petsc tests/test_run_petsc.sh tests/test_run_mpi.sh \
 	tests/test_run_structure_mpi.sh
-EXTRA_DIST += tests/test_run_petsc.sh tests/test_run_mpi.sh \
+EXTRA_DIST += tests/mpi_env.sh tests/test_run_petsc.sh tests/test_run_mpi.sh \
 	tests/test_run_structure_mpi.sh
 check_PROGRAMS += tests/test_ts_structure
 tests_test_ts_structure_SOURCES = tests/test_ts_structure.c tests/mesh_util.h \
